@@ -21,7 +21,10 @@
  *   --probe 0 skips the probed integration (e.g. to count instructions of the
  *   --errors run alone: valgrind --tool=callgrind --toggle-collect=chem_advance).
  *   --cost 1 also times RHS and Jacobian evaluations (internal chem_eval_*) on the
- *   initial states and the whole chem_advance (CPU time, clock()).
+ *   initial states and the whole chem_advance (CPU time, clock()); then the split
+ *   of one RHS / Jacobian into its parts (rates, mass action, generated thermal
+ *   terms, fine-structure levels, metal table, ...) over the states at the end
+ *   of every step of the sampled cells (weights as in the integration).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -34,9 +37,13 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include "chem_builtins.h"
 #include "chem_constants.h"
 #include "chem_internal.h"
+#include "chem_metal_fs.h"
+#include "chem_metal_table.h"
 #include "chem_solver_probe.h"
+#include "chem_sparse_lu.h"
 #include "ism16_cells.h"
 #include "libchem.h"
 
@@ -145,6 +152,278 @@ static void probe(void *cv, double t, const double *y, void *data)
   pd->last_ncf = ncf;
   pd->last_h = h;
   pd->steps++;
+}
+
+/* ---------------------------------------------------- cost split (--cost) */
+
+typedef struct {
+  double *y; /* [cap][m] */
+  size_t n, cap, m;
+} state_log;
+
+static void log_state(void *cv, double t, const double *y, void *data)
+{
+  (void)cv;
+  (void)t;
+  state_log *sl = data;
+  if (sl->n >= sl->cap) return;
+  memcpy(sl->y + sl->n * sl->m, y, sizeof(double) * sl->m);
+  sl->n++;
+}
+
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+enum {
+  P_RHS,
+  P_JAC,
+  P_RATES_K,
+  P_RATES,
+  P_DUST_REC,
+  P_MASS_ACTION,
+  P_JAC_GEN,
+  P_THERMAL,
+  P_THERMAL_G,
+  P_LIB,
+  P_LIB_G,
+  P_FS,
+  P_FS_G,
+  P_TABLE,
+  P_JAC_GATHER,
+  P_LU,
+  NPART
+};
+static const char *const part_name[NPART] = {"RHS (chem_eval_rhs)",
+                                             "Jacobian (chem_eval_jac)",
+                                             "  rates_k (k only, RHS)",
+                                             "  rates (k, dk/dT, dk/dn; Jac)",
+                                             "    of which 4 dust recombination builtins",
+                                             "  mass action rhs()",
+                                             "  generated jac()",
+                                             "  generated thermal terms (value)",
+                                             "  generated thermal terms (value + gradient)",
+                                             "  library terms (value)",
+                                             "  library terms (value + gradient)",
+                                             "    of which fine-structure levels, 6 coolants (value)",
+                                             "    of which fine-structure levels (value + derivatives)",
+                                             "    of which Cloudy table (2 lookups, only T > 9000 K)",
+                                             "Jacobian + gather onto the LU pattern",
+                                             "generated sparse LU factor + solve"};
+
+/* lu = I + c J on the network's LU pattern (J dense row-major) */
+static void gather_values(const chem_network_desc *d, const double *J, double *lu, double c)
+{
+  chem_sparse_gather(d, J, lu);
+  for (int p = 0; p < d->lu_nnz; p++)
+    lu[p] *= c;
+  for (int i = 0; i <= d->n_species; i++)
+    lu[d->lu_diag_pos[i]] += 1.0;
+}
+
+static void cost_split(const chem_config *cfg, const ism16_cells *cs, const ism16_conditions *cd,
+                       chem_workspace *ws, double dt_s, long stride)
+{
+  const chem_network_desc *d = chem_config_network(cfg);
+  const int ns = cs->ns, m = ns + 1;
+  state_log sl = {0};
+  sl.m = (size_t)m;
+  sl.cap = 200000;
+  sl.y = malloc(sizeof(double) * sl.cap * sl.m);
+  double *n = malloc(sizeof(double) * ns);
+  chem_workspace_set_step_probe(ws, log_state, &sl);
+  for (size_t c = 0; c < cs->n_cells; c += (size_t)stride) {
+    memcpy(n, cs->n0 + c * ns, sizeof(double) * ns);
+    chem_state s = ism16_state(cd, n, cs->T0[c]);
+    chem_advance(ws, &s, dt_s, NULL);
+  }
+  chem_workspace_set_step_probe(ws, NULL, NULL);
+  /* the same cells without the probe: CPU time and counts of the integration */
+  chem_stats adv = {0};
+  double t_adv = 1e300;
+  for (int r = 0; r < 3; r++) {
+    chem_stats a1 = {0};
+    const double c0 = cpu_now();
+    for (size_t c = 0; c < cs->n_cells; c += (size_t)stride) {
+      memcpy(n, cs->n0 + c * ns, sizeof(double) * ns);
+      chem_state s = ism16_state(cd, n, cs->T0[c]);
+      chem_stats s1;
+      chem_advance(ws, &s, dt_s, &s1);
+      chem_stats_accumulate(&a1, &s1);
+    }
+    const double t = cpu_now() - c0;
+    if (t < t_adv) t_adv = t;
+    adv = a1;
+  }
+  const double n_cells = (double)adv.calls;
+
+  chem_scratch sc;
+  chem_scratch_init(&sc, d);
+  double *yd = malloc(sizeof(double) * m), *J = malloc(sizeof(double) * m * m);
+  double *lu = malloc(sizeof(double) * (d->lu_nnz > 0 ? d->lu_nnz : 1)), *x = malloc(sizeof(double) * m);
+  double t_part[NPART] = {0}, sink = 0.0;
+  long n_hot = 0; /* states with T > 9000 K (Cloudy table) */
+  const int reps = 3;
+  for (int part = 0; part < NPART; part++) {
+    double best = 1e300;
+    for (int r = 0; r < reps; r++) {
+      const double c0 = cpu_now();
+      for (size_t k = 0; k < sl.n; k++) {
+        const double *y = sl.y + k * sl.m;
+        memcpy(n, y, sizeof(double) * ns);
+        chem_state s = ism16_state(cd, n, y[ns]);
+        chem_eval_env ee;
+        chem_eval_env_from_state(cfg, &sc, &s, &ee);
+        chem_env env = ee.env;
+        env.n_H_cgs = chem_nH_total(cfg, y);
+        env.n_e_cgs = y[d->idx_electron];
+        const double T = y[ns] > ee.T_floor ? y[ns] : ee.T_floor;
+        const chem_lib_inputs in = {.Z_rel = ee.Z_rel,
+                                    .redshift = env.redshift,
+                                    .nH_cgs = env.n_H_cgs,
+                                    .photo_rate = ee.env.photo_rate,
+                                    .photo_heat = ee.photo_heat};
+        switch (part) {
+        case P_RHS:
+          chem_eval_rhs(cfg, &sc, &ee, y, yd);
+          sink += yd[0];
+          break;
+        case P_JAC:
+          chem_eval_jac(cfg, &sc, &ee, y, J, (size_t)m, 1);
+          sink += J[0];
+          break;
+        case P_RATES_K:
+          d->rates_k(&env, T, y, sc.k);
+          sink += sc.k[0];
+          break;
+        case P_RATES:
+          d->rates(&env, T, y, sc.k, sc.dkdT);
+          sink += sc.dkdT[0];
+          break;
+        case P_DUST_REC: {
+          double dk, dn[2];
+          sink += chem_fn_H_recombination_on_dust(&env, y, T, NULL, &dk, dn);
+          sink += chem_fn_He_recombination_on_dust(&env, y, T, NULL, &dk, dn);
+          sink += chem_fn_C_recombination_on_dust(&env, y, T, NULL, &dk, dn);
+          sink += chem_fn_Si_recombination_on_dust(&env, y, T, NULL, &dk, dn);
+          break;
+        }
+        case P_MASS_ACTION:
+          d->rhs(sc.k, y, sc.f);
+          sink += sc.f[0];
+          break;
+        case P_JAC_GEN:
+          d->jac(sc.k, sc.dkdT, y, sc.jacv);
+          sink += sc.jacv[0];
+          break;
+        case P_THERMAL:
+          sink += d->thermal(&env, T, y, sc.k, sc.dkdT, cfg->mask, sc.terms, NULL);
+          break;
+        case P_THERMAL_G:
+          sink += d->thermal(&env, T, y, sc.k, sc.dkdT, cfg->mask, sc.terms, sc.grad);
+          break;
+        case P_LIB:
+          sink += chem_lib_terms_eval(&cfg->lt, ns, cfg->H_row, &in, T, y, NULL, NULL);
+          break;
+        case P_LIB_G:
+          memset(sc.grad, 0, sizeof(double) * m);
+          sink += chem_lib_terms_eval(&cfg->lt, ns, cfg->H_row, &in, T, y, NULL, sc.grad);
+          break;
+        case P_FS:
+        case P_FS_G: {
+          if (T >= CHEM_METAL_BLEND_T_HI) break;
+          const double nc[CHEM_FS_N_COLLIDERS] = {y[cfg->lt.idx_H], y[cfg->lt.idx_Hp], y[cfg->lt.idx_e],
+                                                  y[cfg->lt.idx_H2]};
+          const double lnT = log(T);
+          for (int c = 0; c < CHEM_FS_N_COOLANTS; c++) {
+            double dT, dn[CHEM_FS_N_COLLIDERS];
+            sink += chem_fs_cooling_lnT(c, T, lnT, nc, part == P_FS_G ? &dT : NULL,
+                                        part == P_FS_G ? dn : NULL, NULL);
+          }
+          break;
+        }
+        case P_TABLE: {
+          if (T <= CHEM_METAL_BLEND_T_LO) break;
+          if (r == 0) n_hot++;
+          double a, b;
+          sink += chem_cloudy_table_eval(cfg->lt.table, CHEM_CLOUDY_COOLING, env.n_H_cgs, env.redshift, T, &a,
+                                         &b);
+          sink += chem_cloudy_table_eval(cfg->lt.table, CHEM_CLOUDY_HEATING, env.n_H_cgs, env.redshift, T, &a,
+                                         &b);
+          break;
+        }
+        case P_JAC_GATHER:
+        case P_LU: {
+          /* M = I - gamma J on the pattern, gamma = 1e-3 dt; P_LU - P_JAC_GATHER = factor + solve */
+          chem_eval_jac(cfg, &sc, &ee, y, J, (size_t)m, 1);
+          gather_values(d, J, lu, -1e-3 * dt_s);
+          if (part == P_JAC_GATHER) break;
+          for (int i = 0; i < m; i++)
+            x[i] = 1.0;
+          d->lu_factor(lu);
+          d->lu_solve(lu, x);
+          sink += x[0];
+          break;
+        }
+        default:
+          break;
+        }
+      }
+      double t = cpu_now() - c0;
+      if (t < best) best = t;
+    }
+    t_part[part] = best;
+  }
+  const double per = 1e6 / (double)sl.n;
+  printf("\ncost split over %zu states (end of every step of %zu cells; best of %d passes), CPU us per "
+         "evaluation:\n",
+         sl.n, (cs->n_cells + (size_t)stride - 1) / (size_t)stride, reps);
+  t_part[P_LU] -= t_part[P_JAC_GATHER];
+  for (int part = 0; part < NPART; part++) {
+    const double ref = (part >= P_RATES && part <= P_RATES) || part == P_JAC_GEN || part == P_THERMAL_G ||
+                               part == P_LIB_G || part == P_FS_G || part == P_DUST_REC
+                           ? t_part[P_JAC]
+                           : t_part[P_RHS];
+    printf("  %-55s %7.3f us  (%5.1f %% of %s)\n", part_name[part], t_part[part] * per,
+           part == P_RHS || part == P_JAC || part >= P_JAC_GATHER ? 100.0 : 100.0 * t_part[part] / ref,
+           part == P_RHS || part == P_JAC || part >= P_JAC_GATHER ? "itself"
+           : ref == t_part[P_JAC]                                 ? "Jac"
+                                                                  : "RHS");
+  }
+  const double rest =
+      t_part[P_RHS] - t_part[P_RATES_K] - t_part[P_MASS_ACTION] - t_part[P_THERMAL] - t_part[P_LIB];
+  printf("  %-55s %7.3f us  (%5.1f %% of RHS)\n", "RHS rest (env, T row, checks)", rest * per,
+         100.0 * rest / t_part[P_RHS]);
+  printf("  (%.1f %% of the states have T > %g K: Cloudy table; the fine-structure part runs below %g K)  "
+         "[%g]\n",
+         100.0 * n_hot / (double)sl.n, (double)CHEM_METAL_BLEND_T_LO, (double)CHEM_METAL_BLEND_T_HI,
+         sink * 0.0);
+  {
+    /* per cell: chem_advance = RHS + Jacobian evaluations + the rest (CVODE's own work, LU, vectors) */
+    const double us_cell = 1e6 * t_adv / n_cells, steps = adv.steps / n_cells;
+    const double us_rhs = t_part[P_RHS] * per * adv.rhs_evals / n_cells;
+    const double us_jac = t_part[P_JAC_GATHER] * per * adv.jac_evals / n_cells;
+    const double us_rest = us_cell - us_rhs - us_jac;
+    printf(
+        "per cell (same cells, no probe, best of 3): chem_advance %.1f us = RHS %.1f x %.3f us (%.1f us) + "
+        "Jacobian %.1f x %.3f us (%.1f us) + rest %.1f us (CVODE, LU, vector ops)\n",
+        us_cell, adv.rhs_evals / n_cells, t_part[P_RHS] * per, us_rhs, adv.jac_evals / n_cells,
+        t_part[P_JAC_GATHER] * per, us_jac, us_rest);
+    printf(
+        "per step (%.1f steps per cell): %.2f us, of which RHS + Jacobian %.2f us and the rest %.2f us; with "
+        "free RHS and Jacobian a cell would still cost %.0f us (%.0f cells/s)\n",
+        steps, us_cell / steps, (us_rhs + us_jac) / steps, us_rest / steps, us_rest, 1e6 / us_rest);
+  }
+  free(sl.y);
+  free(n);
+  free(yd);
+  free(J);
+  free(lu);
+  free(x);
+  chem_scratch_free(&sc);
 }
 
 static const char *cname(const chem_config *cfg, int i)
@@ -474,6 +753,7 @@ int main(int argc, char **argv)
     free(yd);
     free(J);
     chem_scratch_free(&sc);
+    cost_split(cfg, &cs, &cd, ws, pd.dt_s, stride);
   }
 
   N_VDestroy(pd.ele);

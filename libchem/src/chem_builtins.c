@@ -28,6 +28,14 @@ double chem_fn_H2_solomonLW(const chem_env *env, const double *n, double T_K, co
    The process rate alpha D n_H n(X+) is written as k n(X+) n_e, so
    k = alpha (D/D_sun) n_H / n_e.  dk/dT, dk/dn_H and dk/dn_e (through psi
    and the 1/n_e) are returned, so the Jacobian is exact. */
+/* ln T and ln psi of the last (T, n_e, G0) seen by this thread: the four
+   ions' rates of one evaluation share them (saves 6 log and 3 sqrt calls per
+   right-hand side); a pure memo, the results do not depend on it. */
+typedef struct {
+  double T_K, n_e, G0, lnT, lnpsi;
+} wd01_memo;
+static _Thread_local wd01_memo wd01_last = {-1.0, -1.0, -1.0, 0.0, 0.0};
+
 static double wd01_alpha(const double c[7], const chem_env *env, double T_K, double *dk_dT, double dk_dn[2])
 {
   const double n_e = env->n_e_cgs;
@@ -37,10 +45,15 @@ static double wd01_alpha(const double c[7], const chem_env *env, double T_K, dou
     return 0.0;
   }
   const double G0 = env->G0_habing > 1e-30 ? env->G0_habing : 1e-30;
-  const double sqT = sqrt(T_K);
-  const double lnT = log(T_K);
-  const double psi = G0 * sqT / n_e;
-  const double lnpsi = log(psi);
+  wd01_memo *mm = &wd01_last;
+  if (mm->T_K != T_K || mm->n_e != n_e || mm->G0 != G0) {
+    mm->T_K = T_K;
+    mm->n_e = n_e;
+    mm->G0 = G0;
+    mm->lnT = log(T_K);
+    mm->lnpsi = log(G0 * sqrt(T_K) / n_e); /* psi = G0 sqrt(T) / n_e */
+  }
+  const double lnT = mm->lnT, lnpsi = mm->lnpsi;
   const double p = -c[5] - c[6] * lnT;                          /* exponent of psi */
   const double inner = c[3] * chem_exp(c[4] * lnT + p * lnpsi); /* c3 T^c4 psi^p */
   const double a = c[1] * chem_exp(c[2] * lnpsi);

@@ -1,7 +1,8 @@
 /* Rate functions that KROME networks call by name (chemgen/builtins.py).
  * Each returns k for the reaction as written in the network file and
  * stores dk/dT (K^-1 times k's unit) in *dk_dT.  Pure functions of their
- * arguments and of env (no state). */
+ * arguments and of env (the dust recombination rates keep a per-thread memo
+ * of ln T and ln psi, which does not change any result); thread safe. */
 #ifndef CHEM_BUILTINS_H
 #define CHEM_BUILTINS_H
 

@@ -42,10 +42,11 @@ static inline double chem_exp(double x)
   return chem_exp_tab32[j] * scale * p;
 }
 
-/* 10^x with the same guard (10^-304 is above DBL_MIN). */
+/* 10^x with the same guard (10^-304 is above DBL_MIN), through chem_exp (the
+   product x ln 10 rounds as it did with libm exp). */
 static inline double chem_exp10(double x)
 {
-  return x < -304.0 ? 0.0 : exp(2.302585092994045684 * x);
+  return x < -304.0 ? 0.0 : chem_exp(2.302585092994045684 * x);
 }
 
 /* x^n for a small positive integer n by repeated squaring. */

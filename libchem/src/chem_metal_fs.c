@@ -58,6 +58,18 @@ static double transition_rate(int t, double T_K, double lnT, double *dq_dT)
   return row_rate(&chem_fs_rate_rows[r], T_K, lnT, dq_dT);
 }
 
+/* Collider density index of transition tr and its weight f (ortho- and para-H2 rates both use n(H2), weighted
+   by the ortho fraction). */
+static inline int transition_collider(const chem_fs_transition *tr, double *f)
+{
+  *f = 1.0;
+  if (tr->collider == CHEM_FS_COLL_OH2 || tr->collider == CHEM_FS_COLL_PH2) {
+    *f = tr->collider == CHEM_FS_COLL_OH2 ? CHEM_FS_ORTHO_H2_FRACTION : 1.0 - CHEM_FS_ORTHO_H2_FRACTION;
+    return CHEM_FS_H2;
+  }
+  return tr->collider;
+}
+
 double chem_fs_transition_rate(int t, double T_K, double *dq_dT)
 {
   return transition_rate(t, T_K, log(T_K), dq_dT);
@@ -111,11 +123,10 @@ double chem_fs_cooling(int coolant, double T_K, const double *n_coll, double *dL
   return chem_fs_cooling_lnT(coolant, T_K, log(T_K), n_coll, dL_dT, dL_dn, x_out);
 }
 
-double chem_fs_cooling_lnT(int coolant, double T_K, double lnT, const double *n_coll, double *dL_dT,
-                           double *dL_dn, double *x_out)
+/* Any number of levels: Gaussian elimination with partial pivoting. */
+static double cooling_general(const chem_fs_coolant_data *c, double T_K, double lnT, const double *n_coll,
+                              double *dL_dT, double *dL_dn, double *x_out)
 {
-  if (coolant < 0 || coolant >= CHEM_FS_N_COOLANTS) return NAN;
-  const chem_fs_coolant_data *c = &chem_fs_coolant_table[coolant];
   const int n = c->nlev;
   const int want_d = dL_dT || dL_dn;
   /* R[i][j]: rate i -> j [s^-1]; dR[p][i][j]: d/dT (p = 0), d/dn_c (p = 1 + c) */
@@ -136,12 +147,8 @@ double chem_fs_cooling_lnT(int coolant, double T_K, double lnT, const double *n_
   }
   for (int t = c->trans_begin; t < c->trans_begin + c->n_trans; t++) {
     const chem_fs_transition *tr = &chem_fs_transitions[t];
-    double f = 1.0;
-    int k = tr->collider;
-    if (k == CHEM_FS_COLL_OH2 || k == CHEM_FS_COLL_PH2) {
-      f = k == CHEM_FS_COLL_OH2 ? CHEM_FS_ORTHO_H2_FRACTION : 1.0 - CHEM_FS_ORTHO_H2_FRACTION;
-      k = CHEM_FS_H2;
-    }
+    double f;
+    const int k = transition_collider(tr, &f);
     const int u = tr->u, l = tr->l;
     double dq;
     const double q = f * transition_rate(t, T_K, lnT, &dq);
@@ -208,6 +215,116 @@ double chem_fs_cooling_lnT(int coolant, double T_K, double lnT, const double *n_
       dL_dn[p - 1] = dL;
   }
   return L;
+}
+
+/* Up to 3 levels: the statistical-equilibrium populations in closed form.
+   For a 3-level system with rates R_ij (i -> j), x_i is proportional to the
+   sum over the spanning trees directed to i of their rate products
+   (Markov chain tree theorem; Hill 1966, J. Theor. Biol. 10, 442):
+     w_0 = R10 R20 + R21 R10 + R12 R20,  w_1 = R01 R21 + R01 R20 + R02 R21,
+     w_2 = R02 R12 + R02 R10 + R01 R12,  x_i = w_i / (w_0 + w_1 + w_2);
+   2 levels: w_0 = R10, w_1 = R01.  Sums of positive products only: no
+   cancellation (the elimination of cooling_general can lose digits when
+   the rates span many decades), no pivoting; derivatives by the product rule. */
+static double cooling_small(const chem_fs_coolant_data *c, double T_K, double lnT, const double *n_coll,
+                            double *dL_dT, double *dL_dn, double *x_out)
+{
+  const int n = c->nlev;
+  const int want_d = dL_dT || dL_dn;
+  /* R[i][j] rate i -> j [s^-1]; dR[p]: d/dT (p = 0), d/dn_c (p = 1 + c) */
+  double R[3][3] = {{0.0}}, dR[NP][3][3];
+  if (want_d) memset(dR, 0, sizeof dR);
+  const double invT = 1.0 / T_K;
+  double B[3][3]; /* (g_u/g_l) exp(-(E_u - E_l)/T), u > l */
+  {
+    const double a1 = chem_exp(-(c->E_K[1] - c->E_K[0]) * invT);
+    B[1][0] = c->g[1] / c->g[0] * a1;
+    if (n == 3) {
+      const double a2 = chem_exp(-(c->E_K[2] - c->E_K[1]) * invT);
+      B[2][1] = c->g[2] / c->g[1] * a2;
+      B[2][0] = c->g[2] / c->g[0] * (a1 * a2);
+    }
+  }
+  for (int t = c->trans_begin; t < c->trans_begin + c->n_trans; t++) {
+    const chem_fs_transition *tr = &chem_fs_transitions[t];
+    double f;
+    const int k = transition_collider(tr, &f);
+    const int u = tr->u, l = tr->l;
+    double dq;
+    const double q = f * transition_rate(t, T_K, lnT, &dq);
+    /* detailed balance: q_lu = q_ul (g_u / g_l) exp(-dE/T) */
+    const double b = B[u][l];
+    const double qu = q * b;
+    R[u][l] += n_coll[k] * q;
+    R[l][u] += n_coll[k] * qu;
+    if (want_d) {
+      dq *= f;
+      const double dE = c->E_K[u] - c->E_K[l];
+      const double dqu = (dq + q * dE * invT * invT) * b;
+      dR[0][u][l] += n_coll[k] * dq;
+      dR[0][l][u] += n_coll[k] * dqu;
+      dR[1 + k][u][l] += q;
+      dR[1 + k][l][u] += qu;
+    }
+  }
+  double LE[3] = {0.0, 0.0, 0.0}; /* LE[u] = sum_l A_ul k dE_ul: dL/dx_u */
+  for (int u = 1; u < n; u++) {
+    for (int l = 0; l < u; l++) {
+      R[u][l] += c->A[u][l];
+      LE[u] += c->A[u][l] * CHEM_K_B * (c->E_K[u] - c->E_K[l]);
+    }
+  }
+  double w[3];
+  if (n == 2) {
+    w[0] = R[1][0];
+    w[1] = R[0][1];
+    w[2] = 0.0;
+  } else {
+    w[0] = R[1][0] * R[2][0] + R[2][1] * R[1][0] + R[1][2] * R[2][0];
+    w[1] = R[0][1] * R[2][1] + R[0][1] * R[2][0] + R[0][2] * R[2][1];
+    w[2] = R[0][2] * R[1][2] + R[0][2] * R[1][0] + R[0][1] * R[1][2];
+  }
+  const double W = w[0] + w[1] + w[2];
+  if (!(W > 0.0)) return NAN;
+  const double invW = 1.0 / W;
+  const double L = (w[1] * LE[1] + w[2] * LE[2]) * invW;
+  if (x_out)
+    for (int i = 0; i < n; i++)
+      x_out[i] = w[i] * invW;
+  if (!want_d) return L;
+  for (int p = 0; p < NP; p++) {
+    if (p == 0 && !dL_dT) continue;
+    if (p > 0 && !dL_dn) break;
+    const double(*d)[3] = dR[p];
+    double dw[3];
+    if (n == 2) {
+      dw[0] = d[1][0];
+      dw[1] = d[0][1];
+      dw[2] = 0.0;
+    } else {
+      dw[0] = d[1][0] * R[2][0] + R[1][0] * d[2][0] + d[2][1] * R[1][0] + R[2][1] * d[1][0] +
+              d[1][2] * R[2][0] + R[1][2] * d[2][0];
+      dw[1] = d[0][1] * R[2][1] + R[0][1] * d[2][1] + d[0][1] * R[2][0] + R[0][1] * d[2][0] +
+              d[0][2] * R[2][1] + R[0][2] * d[2][1];
+      dw[2] = d[0][2] * R[1][2] + R[0][2] * d[1][2] + d[0][2] * R[1][0] + R[0][2] * d[1][0] +
+              d[0][1] * R[1][2] + R[0][1] * d[1][2];
+    }
+    const double dL = (dw[1] * LE[1] + dw[2] * LE[2] - L * (dw[0] + dw[1] + dw[2])) * invW;
+    if (p == 0)
+      *dL_dT = dL;
+    else
+      dL_dn[p - 1] = dL;
+  }
+  return L;
+}
+
+double chem_fs_cooling_lnT(int coolant, double T_K, double lnT, const double *n_coll, double *dL_dT,
+                           double *dL_dn, double *x_out)
+{
+  if (coolant < 0 || coolant >= CHEM_FS_N_COOLANTS) return NAN;
+  const chem_fs_coolant_data *c = &chem_fs_coolant_table[coolant];
+  if (c->nlev >= 2 && c->nlev <= 3) return cooling_small(c, T_K, lnT, n_coll, dL_dT, dL_dn, x_out);
+  return cooling_general(c, T_K, lnT, n_coll, dL_dT, dL_dn, x_out);
 }
 
 int chem_fs_break_temperatures(double *T_K, int max)

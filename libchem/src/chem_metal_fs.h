@@ -12,9 +12,11 @@
  *   R_ul = A_ul + sum_c n_c q^c_ul(T),   R_lu = sum_c n_c q^c_ul (g_u/g_l) exp(-(E_u-E_l)/T)
  *   0 = sum_j x_j R_ji - x_i sum_j R_ij (i >= 1),   sum_i x_i = 1
  *   cooling per X = sum_{u>l} x_u A_ul k_B (E_u - E_l)           [erg s^-1]
- * solved per call by Gaussian elimination with partial pivoting (<= 5 levels,
- * no allocation); the derivatives over T and the collider densities follow
- * from the same factorisation: M dx/dp = -(dM/dp) x.
+ * solved per call: 2 and 3 levels (all coolants of fine_structure.dat) in
+ * closed form (Markov chain tree theorem, chem_metal_fs.c), more levels (<= 5)
+ * by Gaussian elimination with partial pivoting, where the derivatives over T
+ * and the collider densities follow from the same factorisation,
+ * M dx/dp = -(dM/dp) x; no allocation.
  * Optically thin; no CMB radiative excitation (the Compton term and the CMB
  * floor of libchem cover T ~ T_cmb).  Pure functions, thread safe. */
 #ifndef CHEM_METAL_FS_H

@@ -79,4 +79,7 @@ void chem_stats_accumulate(chem_stats *acc, const chem_stats *s)
 #define CHEM_VERSION_STRING "unknown"
 #endif
 
-const char *chem_version(void) { return CHEM_VERSION_STRING; }
+const char *chem_version(void)
+{
+  return CHEM_VERSION_STRING;
+}
