@@ -8,12 +8,13 @@
  * the copies of active particles are re-sent, after the kick their new time bins.
  * Gravity: the active particles go to the other ranks as target records (gravity_targets); each rank walks
  * its tree for them (gravity_partial_forces) and sends the partial forces back.  All gravity trees use the
- * decomposition's key cube (domain_tree_cube).  Every exchange is one point-to-point message per pair of
- * ranks. */
+ * decomposition's key cube, and the cells cut by domain boundaries carry the multipoles summed over the
+ * ranks (domain_build_gravity_tree).  Every exchange is one point-to-point message per pair of ranks. */
 #include "domain.h"
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -155,6 +156,20 @@ static uint64_t morton_key(const double x[3], const double lo[3], double side)
   return tree_morton_spread3(c[0]) << 2 | tree_morton_spread3(c[1]) << 1 | tree_morton_spread3(c[2]);
 }
 
+/* Bounding box of all ranks' particles (p[0..n) here): bb = min x, min y, min z, -max x, -max y, -max z.
+ * Collective. */
+static void global_bbox(const struct sim *s, const struct part *p, size_t n, double bb[6])
+{
+  for (int k = 0; k < 6; k++)
+    bb[k] = HUGE_VAL;
+  for (size_t i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      if (p[i].x[k] < bb[k]) bb[k] = p[i].x[k];
+      if (-p[i].x[k] < bb[3 + k]) bb[3 + k] = -p[i].x[k];
+    }
+  MPI_Allreduce(MPI_IN_PLACE, bb, 6, MPI_DOUBLE, MPI_MIN, s->comm);
+}
+
 struct keyed {
   uint64_t key;
   double work;
@@ -168,9 +183,8 @@ static int cmp_keyed(const void *a, const void *b)
 
 int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
 {
-  if (s->n_ranks == 1) return 0;
   const int R = s->n_ranks;
-  if (!force) {
+  if (!force && R > 1) {
     double w[2] = {0.0, 0.0};
     for (size_t i = 0; i < s->n; i++)
       w[0] += s->p[i].work + 1.0;
@@ -181,19 +195,15 @@ int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
     if (s->work_imbalance < s->prm.domain_rebalance_fraction) return 0;
   }
   /* global bounding cube */
-  double bb[6] = {HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL}; /* min x, -max x */
-  for (size_t i = 0; i < s->n; i++)
-    for (int k = 0; k < 3; k++) {
-      if (s->p[i].x[k] < bb[k]) bb[k] = s->p[i].x[k];
-      if (-s->p[i].x[k] < bb[3 + k]) bb[3 + k] = -s->p[i].x[k];
-    }
-  MPI_Allreduce(MPI_IN_PLACE, bb, 6, MPI_DOUBLE, MPI_MIN, s->comm);
+  double bb[6];
+  global_bbox(s, s->p, s->n, bb);
   double side = 0.0;
   for (int k = 0; k < 3; k++)
     side = fmax(side, -bb[3 + k] - bb[k]);
   side = side * (1.0 + 1e-9) + 1e-30;
   memcpy(s->domain_lo, bb, sizeof s->domain_lo);
   s->domain_side = side;
+  if (R == 1) return 0; /* the cube alone: the gravity tree uses it on any number of ranks */
 
   struct keyed *kw = malloc((s->n ? s->n : 1) * sizeof *kw);
   uint64_t *key = malloc((s->n ? s->n : 1) * sizeof *key);
@@ -247,6 +257,13 @@ int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
         hi[r] = mid;
     }
   }
+  if (!s->domain_split_key) s->domain_split_key = malloc((size_t)(R - 1) * sizeof *s->domain_split_key);
+  if (!s->domain_split_key) {
+    free(lo);
+    free(below);
+    goto oom;
+  }
+  memcpy(s->domain_split_key, hi, (size_t)(R - 1) * sizeof *hi);
   /* destination of each particle: first r with key < hi[r] */
   int *dest = malloc((s->n ? s->n : 1) * sizeof *dest);
   int *cnt_p = calloc(2 * (size_t)R, sizeof *cnt_p);
@@ -346,11 +363,146 @@ int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
   s->g = rg;
   s->n_gas = n_gas_new;
   s->n = s->cap = n_gas_new + n_coll_new;
+  s->cap_gas = n_gas_new;
   return 0;
 oom:
   free(kw);
   free(key);
   snprintf(err, errlen, "domain decomposition: out of memory (%zu particles)", s->n);
+  return -1;
+}
+
+/* Owner of Morton key k under the last decomposition: the first r with k < split[r]. */
+static int key_owner(const struct sim *s, uint64_t k)
+{
+  int a = 0, b = s->n_ranks - 1; /* binary search over the R - 1 split keys */
+  while (a < b) {
+    const int m = (a + b) / 2;
+    if (k < s->domain_split_key[m])
+      b = m;
+    else
+      a = m + 1;
+  }
+  return a;
+}
+
+/* A particle moving to another rank, with its gas data (zero for collisionless particles). */
+struct migrant {
+  struct part p;
+  struct gas g;
+  int is_gas, pad_;
+};
+
+size_t domain_find_migrants(struct sim *s)
+{
+  s->n_migrants = 0;
+  if (s->n_ranks == 1 || !s->domain_split_key || s->domain_side <= 0.0) return 0;
+  if (s->n > s->cap_dest) {
+    int *d = realloc(s->migrant_dest, s->n * sizeof *d);
+    if (!d) {
+      fprintf(stderr, "h2gal: error (rank %d): domain migration: out of memory (%zu particles)\n", s->rank,
+              s->n);
+      MPI_Abort(s->comm, 1);
+    }
+    s->migrant_dest = d;
+    s->cap_dest = s->n;
+  }
+  const uint64_t lo = s->rank > 0 ? s->domain_split_key[s->rank - 1] : 0;
+  const uint64_t hi = s->rank < s->n_ranks - 1 ? s->domain_split_key[s->rank] : UINT64_MAX;
+  for (size_t i = 0; i < s->n; i++) {
+    const uint64_t k = morton_key(s->p[i].x, s->domain_lo, s->domain_side);
+    const int in_mine = k >= lo && k < hi;
+    s->migrant_dest[i] = in_mine ? s->rank : key_owner(s, k);
+    s->n_migrants += !in_mine;
+  }
+  return s->n_migrants;
+}
+
+int domain_migrate(struct sim *s, char *err, size_t errlen)
+{
+  const int R = s->n_ranks;
+  if (R == 1) return 0;
+  int *cnt = calloc(2 * (size_t)R, sizeof *cnt);
+  const int *dest = s->migrant_dest;
+  if (!cnt || (s->n && !dest)) goto oom;
+  const size_t n_leave = s->n_migrants;
+  for (size_t i = 0; i < s->n; i++)
+    if (dest[i] != s->rank) cnt[dest[i]]++;
+  struct migrant *out = malloc((n_leave ? n_leave : 1) * sizeof *out);
+  int *off = cnt + R;
+  if (!out) goto oom;
+  for (int r = 1; r < R; r++)
+    off[r] = off[r - 1] + cnt[r - 1];
+  for (size_t i = 0; i < s->n; i++) {
+    if (dest[i] == s->rank) continue;
+    struct migrant *m = &out[off[dest[i]]++];
+    memset(m, 0, sizeof *m);
+    m->p = s->p[i];
+    m->is_gas = i < s->n_gas;
+    if (m->is_gas) m->g = s->g[i];
+  }
+  /* remove the leavers, from the highest index down (unstable: a gap is filled from the end of its
+   * section; a gas gap's last slot then takes the last collisionless particle) */
+  for (size_t i = s->n; i-- > 0;) {
+    if (dest[i] == s->rank) continue;
+    if (i >= s->n_gas) {
+      s->p[i] = s->p[s->n - 1];
+    } else {
+      const size_t last_gas = s->n_gas - 1;
+      s->p[i] = s->p[last_gas];
+      s->g[i] = s->g[last_gas];
+      s->p[last_gas] = s->p[s->n - 1];
+      s->n_gas--;
+    }
+    s->n--;
+  }
+  int *n_from = calloc((size_t)R, sizeof *n_from);
+  size_t n_in = 0;
+  struct migrant *in = n_from ? exchange_records(s->comm, R, out, cnt, sizeof *out, n_from, &n_in) : NULL;
+  free(out);
+  free(n_from);
+  if (!in) goto oom;
+  if (s->n + n_in > s->cap) {
+    struct part *np = realloc(s->p, (s->n + n_in) * sizeof *np);
+    if (!np) {
+      free(in);
+      goto oom;
+    }
+    s->p = np;
+    s->cap = s->n + n_in;
+  }
+  size_t n_gas_in = 0;
+  for (size_t k = 0; k < n_in; k++)
+    n_gas_in += in[k].is_gas != 0;
+  if (s->n_gas + n_gas_in > s->cap_gas) {
+    struct gas *ng = realloc(s->g, (s->n_gas + n_gas_in) * sizeof *ng);
+    if (!ng) {
+      free(in);
+      goto oom;
+    }
+    s->g = ng;
+    s->cap_gas = s->n_gas + n_gas_in;
+  }
+  /* arrivals in source-rank order: gas into the gas section (its first collisionless particle moves to
+   * the end), the rest appended */
+  for (size_t k = 0; k < n_in; k++) {
+    if (in[k].is_gas) {
+      s->p[s->n] = s->p[s->n_gas];
+      s->p[s->n_gas] = in[k].p;
+      s->g[s->n_gas] = in[k].g;
+      s->n_gas++;
+    } else {
+      s->p[s->n] = in[k].p;
+    }
+    s->n++;
+  }
+  free(in);
+  free(cnt);
+  s->n_migrants = 0;
+  return 0;
+oom:
+  free(cnt);
+  snprintf(err, errlen, "domain migration: out of memory (%zu particles)", s->n);
   return -1;
 }
 
@@ -363,6 +515,7 @@ oom:
 #define BOX_MEMBERS 16
 #define BOXES_MAX 512
 #define GHOST_BOX_LEN 7
+#define GHOST_SUPER 16 /* boxes per super-box of the ghost search */
 
 static int active_boxes(const struct sim *s, const int *act, size_t n_act, int rec_len, double **out)
 {
@@ -531,21 +684,52 @@ int domain_ghosts_exchange(struct sim *s, double margin, const int *act, size_t 
     const double *b = boxes + disp[r];
     const int nb = n_box[r] / GHOST_BOX_LEN;
     if (r != s->rank && nb > 0) {
-      double all[7] = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL, 0.0};
-      for (int q = 0; q < nb; q++)
+      /* super-boxes: runs of GHOST_SUPER consecutive boxes (Morton order, so compact) with their union and
+       * largest H, tested first; sup[n_sup] is the union of all */
+      const int n_sup = (nb + GHOST_SUPER - 1) / GHOST_SUPER;
+      double *sup = realloc(s->ghost_super, ((size_t)n_sup + 1) * GHOST_BOX_LEN * sizeof *sup);
+      if (!sup) {
+        free(list);
+        free(boxes);
+        free(n_box);
+        snprintf(err, errlen, "ghost exchange: out of memory");
+        return -1;
+      }
+      s->ghost_super = sup;
+      for (int q = 0; q <= n_sup; q++) {
+        double *u = sup + GHOST_BOX_LEN * q;
         for (int d = 0; d < 3; d++) {
-          all[d] = fmin(all[d], b[GHOST_BOX_LEN * q + d]);
-          all[3 + d] = fmax(all[3 + d], b[GHOST_BOX_LEN * q + 3 + d]);
-          all[6] = fmax(all[6], b[GHOST_BOX_LEN * q + 6]);
+          u[d] = HUGE_VAL;
+          u[3 + d] = -HUGE_VAL;
         }
+        u[6] = 0.0;
+      }
+      for (int q = 0; q < nb; q++) {
+        const double *bq = b + GHOST_BOX_LEN * q;
+        double *u = sup + GHOST_BOX_LEN * (q / GHOST_SUPER), *all = sup + GHOST_BOX_LEN * n_sup;
+        for (int d = 0; d < 3; d++) {
+          u[d] = fmin(u[d], bq[d]);
+          u[3 + d] = fmax(u[3 + d], bq[3 + d]);
+          all[d] = fmin(all[d], bq[d]);
+          all[3 + d] = fmax(all[3 + d], bq[3 + d]);
+        }
+        u[6] = fmax(u[6], bq[6]);
+        all[6] = fmax(all[6], bq[6]);
+      }
+      const double *all = sup + GHOST_BOX_LEN * n_sup;
       for (size_t j = 0; j < s->n_gas; j++) {
         /* j is needed where some active gas i of rank r has |x_i - x_j| < margin max(H_i, H_j) */
-        if (box_distance(s->p[j].x, all, all + 3, s->prm.box_size) >= margin * fmax(all[6], s->g[j].h))
-          continue;
+        const double h_j = s->g[j].h;
+        if (box_distance(s->p[j].x, all, all + 3, s->prm.box_size) >= margin * fmax(all[6], h_j)) continue;
         int need = 0;
-        for (int q = 0; q < nb && !need; q++) {
-          const double *bq = b + GHOST_BOX_LEN * q;
-          need = box_distance(s->p[j].x, bq, bq + 3, s->prm.box_size) < margin * fmax(bq[6], s->g[j].h);
+        for (int u = 0; u < n_sup && !need; u++) {
+          const double *su = sup + GHOST_BOX_LEN * u;
+          if (box_distance(s->p[j].x, su, su + 3, s->prm.box_size) >= margin * fmax(su[6], h_j)) continue;
+          const int q_end = (u + 1) * GHOST_SUPER < nb ? (u + 1) * GHOST_SUPER : nb;
+          for (int q = u * GHOST_SUPER; q < q_end && !need; q++) {
+            const double *bq = b + GHOST_BOX_LEN * q;
+            need = box_distance(s->p[j].x, bq, bq + 3, s->prm.box_size) < margin * fmax(bq[6], h_j);
+          }
         }
         if (!need) continue;
         int *l = grow(list, &cap, n + 1, sizeof *list);
@@ -675,19 +859,18 @@ double domain_ghost_coverage(const struct sim *s, const int *active_gas, size_t 
 
 /* ------------------------------------------------------------------ gravity */
 
-void domain_tree_cube(const struct sim *s, const struct part *p, size_t n, struct tree *t)
+/* ------------------------------------------------------------------ gravity tree */
+
+/* The key cube of tree t (built next over p[0..n)): the cube of the last decomposition, doubled (towards
+ * the particles that left it) until it holds all ranks' particles, so that the domain boundaries follow
+ * node boundaries of every rank's tree (1 rank too, so that 1 and 2 ranks build the same cells).  Collective.
+ */
+static void tree_cube(const struct sim *s, const struct part *p, size_t n, struct tree *t)
 {
   t->key_side = 0.0;
-  if (s->n_ranks == 1 || s->domain_side <= 0.0) return;
-  double bb[6] = {HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL}; /* min x, -max x */
-  for (size_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      if (p[i].x[k] < bb[k]) bb[k] = p[i].x[k];
-      if (-p[i].x[k] < bb[3 + k]) bb[3 + k] = -p[i].x[k];
-    }
-  MPI_Allreduce(MPI_IN_PLACE, bb, 6, MPI_DOUBLE, MPI_MIN, s->comm);
-  /* the decomposition's cube, doubled (towards the particles that left it) until it holds them all: its
-   * domain boundaries then follow node boundaries of every rank's tree */
+  if (s->domain_side <= 0.0) return;
+  double bb[6];
+  global_bbox(s, p, n, bb);
   double lo[3], side = s->domain_side;
   memcpy(lo, s->domain_lo, sizeof lo);
   for (int it = 0; it < 64; it++) {
@@ -703,6 +886,172 @@ void domain_tree_cube(const struct sim *s, const struct part *p, size_t n, struc
       if (bb[k] < lo[k]) lo[k] -= side;
     side *= 2.0;
   }
+}
+
+/* A cell straddling a domain boundary is a node of several ranks' trees, each holding its part of the
+ * mass.  Walked as separate parts, each part is opened or accepted on its own test (its centre of mass is
+ * not the cell's), which costs interactions one tree would not do (+9 % on the benchmark galaxy cut in
+ * two halves).  So every such cell gets the summed multipoles of all its parts on every rank: the walks
+ * then take the one-tree decisions, and an accepted shared cell is added by one rank only, the lowest
+ * that holds a part of it.  Shared cells: those whose key range holds a split key of the decomposition
+ * (and the doubled cubes around the decomposition's), one path per split. */
+struct shared_cell {
+  uint64_t key0; /* first key of the cell (0 for cells holding the whole decomposition cube) */
+  int32_t level; /* octree level below the decomposition cube (< 0: its doublings) */
+  int32_t rank;
+  double mass, com[3], quad[6], eps_max;
+};
+
+/* Is node nd of a tree over the decomposition's key cube (or its doublings) shared between ranks?  Writes
+ * its identity to c. */
+static int cell_is_shared(const struct sim *s, const struct tree_node *nd, struct shared_cell *c)
+{
+  const int level = (int)lround(log2(s->domain_side / nd->side));
+  c->level = level;
+  c->key0 = 0;
+  if (level < 0) { /* holds the decomposition cube? */
+    for (int d = 0; d < 3; d++)
+      if (fabs(s->domain_lo[d] + 0.5 * s->domain_side - nd->center[d]) > 0.5 * nd->side) return 0;
+    return 1;
+  }
+  if (level > 21) return 0;
+  uint64_t ic[3];
+  for (int d = 0; d < 3; d++) {
+    const double f = floor((nd->center[d] - s->domain_lo[d]) / nd->side);
+    if (f < 0 || f >= (double)(1u << level)) return 0; /* outside the decomposition cube */
+    ic[d] = (uint64_t)f;
+  }
+  const int shift = 3 * (21 - level);
+  c->key0 = (tree_morton_spread3(ic[0]) << 2 | tree_morton_spread3(ic[1]) << 1 | tree_morton_spread3(ic[2]))
+            << shift;
+  const uint64_t key_end = c->key0 + ((uint64_t)1 << shift);
+  for (int r = 0; r + 1 < s->n_ranks; r++)
+    if (s->domain_split_key[r] > c->key0 && s->domain_split_key[r] < key_end) return 1;
+  return 0;
+}
+
+static int share_boundary_cells(struct sim *s, struct tree *t)
+{
+  const int R = s->n_ranks;
+  if (R == 1 || s->domain_side <= 0.0 || !s->domain_split_key) return 0;
+  int n_mine = 0, cap = 64;
+  struct shared_cell *mine = malloc((size_t)cap * sizeof *mine);
+  int *node_of = malloc((size_t)cap * sizeof *node_of);
+  int *counts = malloc(2 * (size_t)R * sizeof *counts);
+  if (!mine || !node_of || !counts) goto oom;
+  /* the shared cells are ancestors of split keys: walk down from the root through shared cells only */
+  int n_stack = t->n_nodes > 0, cap_stack = 64;
+  int *stack = malloc((size_t)cap_stack * sizeof *stack);
+  if (!stack) goto oom;
+  stack[0] = 0;
+  while (n_stack > 0) {
+    const int no = stack[--n_stack];
+    struct shared_cell c;
+    if (!cell_is_shared(s, &t->nodes[no], &c)) continue;
+    const struct tree_node *nd = &t->nodes[no];
+    if (nd->child >= 0) {
+      if (n_stack + nd->n_child > cap_stack) {
+        cap_stack = 2 * (n_stack + nd->n_child);
+        int *s2 = realloc(stack, (size_t)cap_stack * sizeof *s2);
+        if (!s2) {
+          free(stack);
+          goto oom;
+        }
+        stack = s2;
+      }
+      for (int ch = nd->child; ch < nd->child + nd->n_child; ch++)
+        stack[n_stack++] = ch;
+    }
+    if (n_mine == cap) {
+      cap *= 2;
+      struct shared_cell *m2 = realloc(mine, (size_t)cap * sizeof *m2);
+      if (!m2) {
+        free(stack);
+        goto oom;
+      }
+      mine = m2;
+      int *n2 = realloc(node_of, (size_t)cap * sizeof *n2);
+      if (!n2) {
+        free(stack);
+        goto oom;
+      }
+      node_of = n2;
+    }
+    c.rank = s->rank;
+    c.mass = nd->mass;
+    memcpy(c.com, nd->com, sizeof c.com);
+    memcpy(c.quad, nd->quad, sizeof c.quad);
+    c.eps_max = nd->eps_max;
+    mine[n_mine] = c;
+    node_of[n_mine++] = no;
+  }
+  free(stack);
+  /* every rank's parts, in rank order */
+  int *displ = counts + R, n_bytes = n_mine * (int)sizeof *mine, total = 0;
+  MPI_Allgather(&n_bytes, 1, MPI_INT, counts, 1, MPI_INT, s->comm);
+  for (int r = 0; r < R; r++) {
+    displ[r] = total;
+    total += counts[r];
+  }
+  struct shared_cell *all = malloc(total ? (size_t)total : 1);
+  if (!all) goto oom;
+  MPI_Allgatherv(mine, n_bytes, MPI_BYTE, all, counts, displ, MPI_BYTE, s->comm);
+  const int n_all = total / (int)sizeof *all;
+  for (int k = 0; k < n_mine; k++) {
+    double m = 0.0, mx[3] = {0, 0, 0}, eps_max = 0.0;
+    int first_rank = R;
+    for (int j = 0; j < n_all; j++) {
+      const struct shared_cell *c = &all[j];
+      if (c->key0 != mine[k].key0 || c->level != mine[k].level) continue;
+      m += c->mass;
+      for (int d = 0; d < 3; d++)
+        mx[d] += c->mass * c->com[d];
+      if (c->eps_max > eps_max) eps_max = c->eps_max;
+      if (c->rank < first_rank) first_rank = c->rank;
+    }
+    struct tree_grav_node *g = &t->grav[node_of[k]];
+    for (int d = 0; d < 3; d++)
+      g->com[d] = mx[d] / m;
+    /* traceless quadrupole about the common com: the parts' own plus the parallel-axis terms */
+    double q[6] = {0, 0, 0, 0, 0, 0};
+    for (int j = 0; j < n_all; j++) {
+      const struct shared_cell *c = &all[j];
+      if (c->key0 != mine[k].key0 || c->level != mine[k].level) continue;
+      const double dx = c->com[0] - g->com[0], dy = c->com[1] - g->com[1], dz = c->com[2] - g->com[2];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      q[0] += c->quad[0] + c->mass * (3 * dx * dx - r2);
+      q[1] += c->quad[1] + c->mass * (3 * dy * dy - r2);
+      q[2] += c->quad[2] + c->mass * (3 * dz * dz - r2);
+      q[3] += c->quad[3] + c->mass * 3 * dx * dy;
+      q[4] += c->quad[4] + c->mass * 3 * dx * dz;
+      q[5] += c->quad[5] + c->mass * 3 * dy * dz;
+    }
+    memcpy(g->quad, q, sizeof q);
+    g->mass = m;
+    g->ml2 = m * g->l2;
+    g->hs_max = TREE_SPLINE_PER_EPS * eps_max;
+    g->added_elsewhere = first_rank != s->rank;
+  }
+  free(all);
+  free(mine);
+  free(node_of);
+  free(counts);
+  return 0;
+oom:
+  free(mine);
+  free(node_of);
+  free(counts);
+  return -1;
+}
+
+int domain_build_gravity_tree(struct sim *s, const struct part *p, size_t n, char *err, size_t errlen)
+{
+  tree_cube(s, p, n, &s->grav_tree);
+  if (tree_rebuild(&s->grav_tree, p, NULL, n, NULL, 8) || share_boundary_cells(s, &s->grav_tree)) {
+    snprintf(err, errlen, "gravity tree: out of memory (%zu particles)", n);
+    return -1;
+  }
+  return 0;
 }
 
 int domain_gravity_forces(struct sim *s, struct part *p, const int *act, size_t n_act, char *err,

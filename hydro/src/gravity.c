@@ -196,8 +196,10 @@ static int group_walk(const struct tree *t, const double lo[3], const double hi[
   while (no >= 0) {
     const struct tree_grav_node *nd = &nodes[no];
     if (accept_for_box(nd, lo, hi, hs_box, op)) {
-      if (ilist_reserve(L, 1, 0)) return -1;
-      push_node(L, nd->com, nd->mass, nd->quad);
+      if (!nd->added_elsewhere) {
+        if (ilist_reserve(L, 1, 0)) return -1;
+        push_node(L, nd->com, nd->mass, nd->quad);
+      }
       no = nd->next;
       continue;
     }

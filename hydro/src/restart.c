@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define RESTART_MAGIC "H2GALRS2"
+#define RESTART_MAGIC "H2GALRS3"
 
 struct restart_header {
   char magic[8];
@@ -84,6 +84,15 @@ int restart_write(const struct sim *s, char *err, size_t errlen)
   sum = fnv1a(sum, &h, sizeof h);
   sum = fnv1a(sum, s->p, s->n * sizeof *s->p);
   sum = fnv1a(sum, s->g, s->n_gas * sizeof *s->g);
+  /* the decomposition's split keys (the shared cells of the gravity trees depend on them) */
+  const size_t n_split = (size_t)(s->n_ranks - 1);
+  uint64_t *split = calloc(n_split ? n_split : 1, sizeof *split);
+  if (!split) {
+    snprintf(err, errlen, "restart: out of memory");
+    return all_ok(s, -1);
+  }
+  if (s->domain_split_key) memcpy(split, s->domain_split_key, n_split * sizeof *split);
+  sum = fnv1a(sum, split, n_split * sizeof *split);
   int rc = 0;
   FILE *f = fopen(tmp, "wb");
   if (!f) {
@@ -91,11 +100,13 @@ int restart_write(const struct sim *s, char *err, size_t errlen)
     rc = -1;
   } else {
     if (fwrite(&h, sizeof h, 1, f) != 1 || fwrite(s->p, sizeof *s->p, s->n, f) != s->n ||
-        fwrite(s->g, sizeof *s->g, s->n_gas, f) != s->n_gas || fwrite(&sum, sizeof sum, 1, f) != 1)
+        fwrite(s->g, sizeof *s->g, s->n_gas, f) != s->n_gas ||
+        fwrite(split, sizeof *split, n_split, f) != n_split || fwrite(&sum, sizeof sum, 1, f) != 1)
       rc = -1;
     if (fclose(f)) rc = -1;
     if (rc) snprintf(err, errlen, "writing the restart file '%s' failed (disk full?)", tmp);
   }
+  free(split);
   /* rename only when every rank has its new file: the set of checkpoints stays consistent */
   if (all_ok(s, rc)) {
     remove(tmp);
@@ -143,9 +154,14 @@ static int read_one(struct sim *s, const char *path, char *err, size_t errlen)
   }
   s->p = malloc((h.n ? h.n : 1) * sizeof *s->p);
   s->g = malloc((h.n_gas ? h.n_gas : 1) * sizeof *s->g);
+  const size_t n_split = (size_t)(s->n_ranks - 1);
+  free(s->domain_split_key);
+  s->domain_split_key = n_split ? malloc(n_split * sizeof *s->domain_split_key) : NULL;
   uint64_t stored = 0;
-  if (!s->p || !s->g || fread(s->p, sizeof *s->p, h.n, f) != h.n ||
-      fread(s->g, sizeof *s->g, h.n_gas, f) != h.n_gas || fread(&stored, sizeof stored, 1, f) != 1) {
+  if (!s->p || !s->g || (n_split && !s->domain_split_key) || fread(s->p, sizeof *s->p, h.n, f) != h.n ||
+      fread(s->g, sizeof *s->g, h.n_gas, f) != h.n_gas ||
+      fread(s->domain_split_key, sizeof *s->domain_split_key, n_split, f) != n_split ||
+      fread(&stored, sizeof stored, 1, f) != 1) {
     snprintf(err, errlen, "'%s' is truncated", path);
     fclose(f);
     return -1;
@@ -155,11 +171,13 @@ static int read_one(struct sim *s, const char *path, char *err, size_t errlen)
   sum = fnv1a(sum, &h, sizeof h);
   sum = fnv1a(sum, s->p, h.n * sizeof *s->p);
   sum = fnv1a(sum, s->g, h.n_gas * sizeof *s->g);
+  sum = fnv1a(sum, s->domain_split_key, n_split * sizeof *s->domain_split_key);
   if (sum != stored) {
     snprintf(err, errlen, "'%s' is corrupt (checksum mismatch)", path);
     return -1;
   }
   s->n = s->cap = h.n;
+  s->cap_gas = h.n_gas;
   s->n_gas = h.n_gas;
   s->n_total = h.n_total;
   s->n_gas_total = h.n_gas_total;

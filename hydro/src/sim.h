@@ -36,7 +36,7 @@ struct sim {
   /* particles this rank owns: gas first */
   struct part *p;
   struct gas *g;
-  size_t n, n_gas, cap;
+  size_t n, n_gas, cap, cap_gas;  /**< cap: capacity of p; cap_gas: of g */
   long long n_total, n_gas_total; /**< over all ranks */
 
   /* SPH set: the local gas followed by ghost copies of other ranks' gas */
@@ -46,8 +46,12 @@ struct sim {
   int *ghost_send_index;            /**< local gas indices sent as ghosts, per destination rank (CSR) */
   int *ghost_send_offset;           /**< [n_ranks + 1] */
   int *ghost_recv_count;            /**< [n_ranks] */
+  double *ghost_super;              /**< scratch of the ghost search (super-boxes) */
   double ghost_margin;              /**< factor on H_max used for the ghost exchange */
   double domain_lo[3], domain_side; /**< key cube of the last decomposition (side 0: none yet) */
+  uint64_t *domain_split_key;       /**< [n_ranks - 1]: rank r owns the Morton keys [key[r-1], key[r]) */
+  int *migrant_dest;                /**< [n]: owner rank of each local particle (domain_find_migrants) */
+  size_t cap_dest, n_migrants;
   double ghost_reach;          /**< margin x H_max(local) the last exchange covered around the local gas */
   double *ghost_h_at_exchange; /**< margin x H of each local gas particle at the last exchange */
 

@@ -155,6 +155,7 @@ int sim_init(struct sim *s, const char *param_file, MPI_Comm comm, char *err, si
   struct snapshot_meta meta = {0};
   if (snapshot_read(s->prm.ic_file, &s->p, &s->g, &s->n, &s->n_gas, &meta, comm, err, errlen)) return -1;
   s->cap = s->n;
+  s->cap_gas = s->n_gas;
   if (setup_particles(s, err, errlen)) return -1;
   count_totals(s);
   if (!s->prm.sph_on && s->n_gas_total > 0 && s->rank == 0)
@@ -180,6 +181,9 @@ void sim_free(struct sim *s)
   free(s->ghost_send_offset);
   free(s->ghost_recv_count);
   free(s->ghost_h_at_exchange);
+  free(s->domain_split_key);
+  free(s->migrant_dest);
+  free(s->ghost_super);
   tree_free(&s->gas_tree);
   tree_free(&s->grav_tree);
   if (s->stats) fclose(s->stats);
@@ -225,8 +229,7 @@ static int potentials(struct sim *s, double *pot)
   }
   char err[256];
   const struct sim_timers timers = s->timers; /* the diagnostic stays out of the time split */
-  domain_tree_cube(s, copy, s->n, &s->grav_tree);
-  int rc = tree_rebuild(&s->grav_tree, copy, NULL, s->n, NULL, 8);
+  int rc = domain_build_gravity_tree(s, copy, s->n, err, sizeof err);
   if (!rc) rc = domain_gravity_forces(s, copy, all, s->n, err, sizeof err);
   s->timers = timers;
   for (size_t i = 0; i < s->n; i++)

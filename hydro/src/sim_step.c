@@ -132,11 +132,7 @@ static int gravity_forces(struct sim *s, const int *act, size_t n_act, char *err
     sph_work[k] = ((size_t)act[k] < s->n_gas && s->prm.sph_on) ? s->p[act[k]].work : 0.0;
   double tc = wall();
   int rc = 0;
-  domain_tree_cube(s, s->p, s->n, &s->grav_tree);
-  if (tree_rebuild(&s->grav_tree, s->p, NULL, s->n, NULL, 8)) { /* reuses the buffers of the last build */
-    snprintf(err, errlen, "gravity tree: out of memory");
-    rc = -1;
-  }
+  rc = domain_build_gravity_tree(s, s->p, s->n, err, errlen); /* reuses the buffers of the last build */
   s->timers.tree += wall() - tc;
   if (!rc) rc = domain_gravity_forces(s, s->p, act, n_act, err, errlen);
   if (!rc)
@@ -340,13 +336,20 @@ int sim_step(struct sim *s, char *err, size_t errlen)
   drift_all(s, ti_next);
   s->ti_current = ti_next;
   s->timers.kick += wall() - t0;
+  /* one reduction: the step's active particles and the particles that drifted into another domain */
+  t0 = wall();
+  long long counts[2] = {0, (long long)domain_find_migrants(s)};
+  for (size_t i = 0; i < s->n; i++)
+    counts[0] += s->p[i].ti_end == s->ti_current;
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG_LONG, MPI_SUM, s->comm);
+  if (counts[1] > 0 && domain_migrate(s, err, errlen)) return -1;
+  s->timers.domain += wall() - t0;
 
   int *act = malloc((s->n ? s->n : 1) * sizeof *act);
   if (!act) return -1;
   size_t n_gas_act = 0;
   const size_t n_act = active_list(s, act, &n_gas_act);
-  long long n_act_all = (long long)n_act;
-  MPI_Allreduce(MPI_IN_PLACE, &n_act_all, 1, MPI_LONG_LONG, MPI_SUM, s->comm);
+  const long long n_act_all = counts[0];
   int rc = 0;
   if (n_act_all > 0) {
     rc = compute_forces(s, act, n_act, n_gas_act, 0, err, errlen);

@@ -257,6 +257,7 @@ static void compute_moments(struct tree *t, int bbox_geometry)
     g->l2 = l * l;
     g->ml2 = nd->mass * l * l;
     g->hs_max = TREE_SPLINE_PER_EPS * nd->eps_max;
+    g->added_elsewhere = 0;
   }
 }
 

@@ -63,7 +63,9 @@ struct tree_grav_node {
   int next, child;
   double quad[6]; /**< traceless quadrupole sum m (3 x x - r^2 1) about com */
   int first, count;
-  double pad_;
+  int added_elsewhere; /**< 1: a cell shared with other ranks' trees whose accepted multipole another rank
+                            adds (domain_build_gravity_tree); 0 otherwise */
+  int pad_;
 };
 
 struct tree {

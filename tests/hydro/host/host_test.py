@@ -254,8 +254,12 @@ def case_equilibrium(a, host):
                       Statistics={"delta_time": float(t_dyn)})
     write_params(w / "params.yml", prm)
     host.run("params.yml", w, np=a.np)
+    # r_10 and r_25 within 10 %: at N = 4000 the half-mass relaxation time is t_rh = 0.138 N / ln(0.4 N) t_dyn
+    # ~ 75 t_dyn (Spitzer 1987 eq. 2-63), so over 100 t_dyn two-body relaxation contracts the inner radii by
+    # ~5 % whatever the force errors (measured -4.5 % and -5.6 % with two tree cube placements)
     rc, _ = run_checker("check_equilibrium.py", w / "snap_0000.hdf5", w / "snap_0001.hdf5",
-                        "--stats", w / "statistics.txt", "--energy-tol", 1e-3, "--png", w / "equilibrium.png")
+                        "--stats", w / "statistics.txt", "--energy-tol", 1e-3, "--tol", "0.1,0.1,0.05,0.05,0.1",
+                        "--png", w / "equilibrium.png")
     check(rc == 0, f"check_equilibrium.py (|dE/E| < 1e-3, Lagrangian radii stable) exit {rc}")
 
 
