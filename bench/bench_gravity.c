@@ -190,7 +190,7 @@ int main(int argc, char **argv)
   /* first step (Barnes-Hut), then the relative criterion with a_old = |a| */
   set_threads(1);
   t0 = now_s();
-  gravity_tree_forces(&t, p, act, n, NULL, 0, &o);
+  gravity_tree_forces(&t, p, act, n, &o);
   const double t_bh = now_s() - t0;
   double work = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -205,7 +205,7 @@ int main(int argc, char **argv)
     t0 = now_s();
     const clock_t c0 = clock();
     for (int r = 0; r < reps; ++r)
-      gravity_tree_forces(&t, p, act, n, NULL, 0, &o);
+      gravity_tree_forces(&t, p, act, n, &o);
     const double dt = (now_s() - t0) / reps, dt_cpu = (double)(clock() - c0) / CLOCKS_PER_SEC / reps;
     work = 0;
     for (size_t i = 0; i < n; ++i)

@@ -508,16 +508,15 @@ oom:
 
 /* ------------------------------------------------------------------ SPH ghosts */
 
-/* Boxes around active particles: act[0..n_act) in Morton order, cut into runs of up to BOX_MEMBERS (more
- * when there would be over BOXES_MAX boxes).  Each box is a record of rec_len doubles: lo[3], hi[3], then
- * for gas (rec_len GHOST_BOX_LEN) the largest H of its members, else (GRAVITY_BOX_LEN) their smallest
- * |a_old| and 0.  Returns the number of boxes written to *out (malloc), or -1. */
+/* Boxes around active gas particles: act[0..n_act) in Morton order, cut into runs of up to BOX_MEMBERS (more
+ * when there would be over BOXES_MAX boxes).  Each box is a record of GHOST_BOX_LEN doubles: lo[3], hi[3]
+ * and the largest H of its members.  Returns the number of boxes written to *out (malloc), or -1. */
 #define BOX_MEMBERS 16
 #define BOXES_MAX 512
 #define GHOST_BOX_LEN 7
 #define GHOST_SUPER 16 /* boxes per super-box of the ghost search */
 
-static int active_boxes(const struct sim *s, const int *act, size_t n_act, int rec_len, double **out)
+static int active_boxes(const struct sim *s, const int *act, size_t n_act, double **out)
 {
   *out = NULL;
   if (n_act == 0) return 0;
@@ -534,7 +533,7 @@ static int active_boxes(const struct sim *s, const int *act, size_t n_act, int r
   size_t per_box = BOX_MEMBERS;
   if (n_act > per_box * BOXES_MAX) per_box = (n_act + BOXES_MAX - 1) / BOXES_MAX;
   const size_t n_box = (n_act + per_box - 1) / per_box;
-  double *box = malloc(n_box * (size_t)rec_len * sizeof *box);
+  double *box = malloc(n_box * GHOST_BOX_LEN * sizeof *box);
   if (!kw || !box) {
     free(kw);
     free(box);
@@ -545,22 +544,20 @@ static int active_boxes(const struct sim *s, const int *act, size_t n_act, int r
     kw[k].work = (double)act[k]; /* the index rides along */
   }
   qsort(kw, n_act, sizeof *kw, cmp_keyed);
-  const int gas = rec_len == GHOST_BOX_LEN;
   for (size_t b = 0; b < n_box; b++) {
-    double *bx = box + (size_t)rec_len * b;
+    double *bx = box + GHOST_BOX_LEN * b;
     for (int d = 0; d < 3; d++) {
       bx[d] = HUGE_VAL;
       bx[3 + d] = -HUGE_VAL;
     }
-    bx[6] = gas ? 0.0 : HUGE_VAL;
-    if (!gas) bx[7] = 0.0;
+    bx[6] = 0.0;
     for (size_t k = b * per_box; k < n_act && k < (b + 1) * per_box; k++) {
       const int i = (int)kw[k].work;
       for (int d = 0; d < 3; d++) {
         bx[d] = fmin(bx[d], s->p[i].x[d]);
         bx[3 + d] = fmax(bx[3 + d], s->p[i].x[d]);
       }
-      bx[6] = gas ? fmax(bx[6], s->g[i].h) : fmin(bx[6], s->p[i].a_old);
+      bx[6] = fmax(bx[6], s->g[i].h);
     }
   }
   free(kw);
@@ -668,7 +665,7 @@ int domain_ghosts_exchange(struct sim *s, double margin, const int *act, size_t 
   if (rcv) s->ghost_recv_count = rcv;
   double *mine = NULL, *boxes = NULL;
   int *n_box = NULL;
-  const int n_mine = off && rcv ? active_boxes(s, act, n_act, GHOST_BOX_LEN, &mine) : -1;
+  const int n_mine = off && rcv ? active_boxes(s, act, n_act, &mine) : -1;
   if (n_mine < 0 || gather_boxes(s, mine, n_mine, GHOST_BOX_LEN, &boxes, &n_box)) {
     free(mine);
     snprintf(err, errlen, "ghost exchange: out of memory");
@@ -1061,7 +1058,7 @@ int domain_gravity_forces(struct sim *s, struct part *p, const int *act, size_t 
   const int R = s->n_ranks;
   if (R == 1) {
     const double t0 = MPI_Wtime();
-    gravity_tree_forces(t, p, act, n_act, NULL, 0, &s->grav);
+    gravity_tree_forces(t, p, act, n_act, &s->grav);
     s->timers.gravity += MPI_Wtime() - t0;
     return 0;
   }
@@ -1086,7 +1083,7 @@ int domain_gravity_forces(struct sim *s, struct part *p, const int *act, size_t 
   /* own tree on own targets, then own tree on the other ranks' targets, one source at a time (group
    * indices restart with every source) */
   t0 = MPI_Wtime();
-  gravity_tree_forces(t, p, act, n_act, NULL, 0, &s->grav);
+  gravity_tree_forces(t, p, act, n_act, &s->grav);
   struct gravity_partial *res = malloc((n_recv ? n_recv : 1) * sizeof *res);
   if (!res) {
     free(recv);

@@ -1,18 +1,17 @@
 /**
  * @file gravity.c
  * @brief Tree gravity (monopole + quadrupole, GADGET-2 relative opening criterion, spline softening),
- *        direct summation, and the locally-essential-tree export for MPI.
+ *        direct summation, and the walk of this tree for other ranks' targets (MPI).
  *
  * Springel 2005, MNRAS 364, 1105 (GADGET-2): softening kernel eq. 4, relative opening criterion eq. 18
  * with the additional 20 per cent enlarged-cube test of sect. 3.1; Barnes-Hut l/r < theta when no
  * previous acceleration exists (first step).  Pairs use the larger of the two softenings, so the
  * particle-particle forces are antisymmetric.  Nodes closer than the spline radius of the target or of
- * their softest member are always opened, so every tree-node interaction is Newtonian (an imported node
- * that close is used as a softened monopole).
+ * their softest member are always opened, so every tree-node interaction is Newtonian.
  *
  * Targets are walked in groups (tree nodes of <= TREE_GROUP_MAX particles): the opening test is evaluated
- * at the point of the group's bounding box nearest to the node, with the group's smallest |a_old| (the
- * same conservative test as the LET export), and the resulting interaction list is summed for every
+ * at the point of the group's bounding box nearest to the node, with the group's smallest |a_old| (a
+ * test conservative for every member), and the resulting interaction list is summed for every
  * member with SIMD loops.  Each group is done by one thread in a fixed order, so results do not depend on
  * the number of threads.
  */
@@ -31,10 +30,6 @@
 #else
 #define GRAV_INLINE static inline
 #endif
-
-/* below this many imports they are summed as a flat list, above it a tree is built over them */
-#define IMPORT_TREE_MIN 64
-#define IMPORT_LEAF_SIZE 8
 
 /* GADGET-2 spline (Springel 2005 eq. 4, kernel of Springel, Yoshida & White 2001 eq. A1-A2) for r < h:
    g = -(1/r) dphi/dr with phi = -W2(u)/h, u = r/h; *phi_fac = phi. */
@@ -187,7 +182,7 @@ GRAV_INLINE void push_point(struct ilist *L, const double x[3], double m, double
 }
 
 /* Walk tree t for the target box [lo, hi]: accepted nodes go to the node list, members of opened leaves
-   to the point list (particle trees) or, for source trees, to the node list unless softening matters. */
+   to the point list. */
 static int group_walk(const struct tree *t, const double lo[3], const double hi[3], double hs_box,
                       const struct opening *op, struct ilist *L)
 {
@@ -208,17 +203,8 @@ static int group_walk(const struct tree *t, const double lo[3], const double hi[
       continue;
     }
     if (ilist_reserve(L, (size_t)nd->count, (size_t)nd->count)) return -1;
-    for (int k = nd->first; k < nd->first + nd->count; ++k) {
-      const double hs_k = TREE_SPLINE_PER_EPS * t->eps[k];
-      if (t->src_quad) { /* imported source: a node accepted by its exporter, or a particle */
-        const double hs = hs_k > hs_box ? hs_k : hs_box;
-        if (box_point_dist2(lo, hi, t->x[k]) >= hs * hs) {
-          push_node(L, t->x[k], t->mass[k], t->src_quad[k]);
-          continue;
-        }
-      }
-      push_point(L, t->x[k], t->mass[k], hs_k);
-    }
+    for (int k = nd->first; k < nd->first + nd->count; ++k)
+      push_point(L, t->x[k], t->mass[k], TREE_SPLINE_PER_EPS * t->eps[k]);
     no = nd->next;
   }
   return 0;
@@ -362,44 +348,14 @@ static void eval_list(const struct ilist *L, const double x[3], double hs_i, str
 /* Per-thread buffers kept across calls (avoids page faults on every force evaluation). */
 static _Thread_local struct ilist tl_list;
 
-/* Per-calling-thread cache: import tree and the active-group bookkeeping. */
+/* Per-calling-thread cache: the active-group bookkeeping. */
 struct call_cache {
-  struct tree imp_tree;
-  double (*xs)[3], (*qs)[6], *ms, *es, *ss;
-  size_t cap_imp;
   unsigned char *mark;
   size_t cap_mark;
   int *members, *grp_start;
   size_t cap_members, cap_grp;
 };
 static _Thread_local struct call_cache tl_cache;
-
-static int cache_imports(struct call_cache *c, const struct gravity_import *imp, size_t n_imp)
-{
-  if (n_imp > c->cap_imp) {
-    double(*xs)[3] = realloc(c->xs, n_imp * sizeof *xs);
-    if (xs) c->xs = xs;
-    double(*qs)[6] = realloc(c->qs, n_imp * sizeof *qs);
-    if (qs) c->qs = qs;
-    double *ms = realloc(c->ms, n_imp * sizeof *ms);
-    if (ms) c->ms = ms;
-    double *es = realloc(c->es, n_imp * sizeof *es);
-    if (es) c->es = es;
-    double *ss = realloc(c->ss, n_imp * sizeof *ss);
-    if (ss) c->ss = ss;
-    if (!xs || !qs || !ms || !es || !ss) return -1;
-    c->cap_imp = n_imp;
-  }
-  for (size_t k = 0; k < n_imp; ++k) {
-    memcpy(c->xs[k], imp[k].com, sizeof c->xs[k]);
-    memcpy(c->qs[k], imp[k].quad, sizeof c->qs[k]);
-    c->ms[k] = imp[k].mass;
-    c->es[k] = imp[k].eps;
-    c->ss[k] = imp[k].side;
-  }
-  return tree_rebuild_sources(&c->imp_tree, (const double(*)[3])c->xs, c->ms, c->es,
-                              (const double(*)[6])c->qs, c->ss, n_imp, IMPORT_LEAF_SIZE);
-}
 
 /* Active targets grouped by the tree's target groups: members[grp_start[g] .. grp_start[g+1]) are the
    particle indices of active group g, in Morton order.  Returns the number of active groups or -1. */
@@ -442,11 +398,49 @@ static long group_active(struct call_cache *c, const struct tree *t, const int *
   return n_grp;
 }
 
+/* Opening parameters for targets with smallest |a_old| a_min. */
+static struct opening opening_for(double a_min, const struct gravity_opts *o)
+{
+  struct opening op;
+  op.bh = !(o->alpha > 0 && a_min > 0 && o->G > 0);
+  op.theta2 = o->theta_first * o->theta_first;
+  op.crit = op.bh ? 0.0 : o->alpha * a_min / o->G;
+  return op;
+}
+
+/* Walk parameters of one target group: bounding box, opening for the smallest |a_old|, largest spline
+   radius. */
+struct group_box {
+  double lo[3], hi[3], hs_box;
+  struct opening op;
+};
+
+/* The group of n targets p[members[0..n)] (p not NULL) or tg[0..n) (another rank's records): the same
+   box for the owner's walk and for the other ranks' walks. */
+static struct group_box group_box_of(const struct part *p, const int *members,
+                                     const struct gravity_target *tg, size_t n, const struct gravity_opts *o)
+{
+  struct group_box b = {{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, 0.0, {0, 0, 0}};
+  double a_min = HUGE_VAL;
+  for (size_t m = 0; m < n; ++m) {
+    const double *x = p ? p[members[m]].x : tg[m].x;
+    const double a_old = p ? p[members[m]].a_old : tg[m].a_old;
+    const double hs = TREE_SPLINE_PER_EPS * (p ? p[members[m]].eps : tg[m].eps);
+    for (int d = 0; d < 3; ++d) {
+      if (x[d] < b.lo[d]) b.lo[d] = x[d];
+      if (x[d] > b.hi[d]) b.hi[d] = x[d];
+    }
+    if (a_old < a_min) a_min = a_old;
+    if (hs > b.hs_box) b.hs_box = hs;
+  }
+  b.op = opening_for(a_min, o);
+  return b;
+}
+
 void gravity_tree_forces(const struct tree *t, struct part *p, const int *active, size_t n_active,
-                         const struct gravity_import *imp, size_t n_imp, const struct gravity_opts *o)
+                         const struct gravity_opts *o)
 {
   struct call_cache *c = &tl_cache;
-  const int use_imp_tree = n_imp >= IMPORT_TREE_MIN && cache_imports(c, imp, n_imp) == 0;
   const long n_grp = group_active(c, t, active, n_active);
   if (n_grp < 0) {
     fprintf(stderr, "gravity_tree_forces: out of memory for %zu active particles\n", n_active);
@@ -454,45 +448,16 @@ void gravity_tree_forces(const struct tree *t, struct part *p, const int *active
   }
   const double G = o->G;
   const int *members = c->members, *grp_start = c->grp_start;
-  const struct tree *imp_tree = &c->imp_tree;
   int failed = 0;
 #pragma omp parallel for schedule(static) reduction(| : failed)
   for (long g = 0; g < n_grp; ++g) {
     struct ilist *L = &tl_list;
     L->n_node = L->n_pt = 0;
-    /* group box, smallest a_old, largest spline radius */
-    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-    double a_min = HUGE_VAL, hs_box = 0;
-    for (int m = grp_start[g]; m < grp_start[g + 1]; ++m) {
-      const struct part *pi = &p[members[m]];
-      for (int d = 0; d < 3; ++d) {
-        if (pi->x[d] < lo[d]) lo[d] = pi->x[d];
-        if (pi->x[d] > hi[d]) hi[d] = pi->x[d];
-      }
-      if (pi->a_old < a_min) a_min = pi->a_old;
-      if (TREE_SPLINE_PER_EPS * pi->eps > hs_box) hs_box = TREE_SPLINE_PER_EPS * pi->eps;
-    }
-    struct opening op;
-    op.bh = !(o->alpha > 0 && a_min > 0 && G > 0);
-    op.theta2 = o->theta_first * o->theta_first;
-    op.crit = op.bh ? 0.0 : o->alpha * a_min / G;
-    if (group_walk(t, lo, hi, hs_box, &op, L) ||
-        (use_imp_tree && group_walk(imp_tree, lo, hi, hs_box, &op, L))) {
+    const struct group_box b =
+        group_box_of(p, members + grp_start[g], NULL, (size_t)(grp_start[g + 1] - grp_start[g]), o);
+    if (group_walk(t, b.lo, b.hi, b.hs_box, &b.op, L)) {
       failed = 1;
       continue;
-    }
-    if (n_imp > 0 && !use_imp_tree) {
-      if (ilist_reserve(L, n_imp, n_imp)) {
-        failed = 1;
-        continue;
-      }
-      for (size_t k = 0; k < n_imp; ++k) {
-        const double hs_k = TREE_SPLINE_PER_EPS * imp[k].eps, hs = hs_k > hs_box ? hs_k : hs_box;
-        if (box_point_dist2(lo, hi, imp[k].com) >= hs * hs)
-          push_node(L, imp[k].com, imp[k].mass, imp[k].quad);
-        else
-          push_point(L, imp[k].com, imp[k].mass, hs_k);
-      }
     }
     for (int m = grp_start[g]; m < grp_start[g + 1]; ++m) {
       struct part *pi = &p[members[m]];
@@ -530,111 +495,6 @@ void gravity_direct_forces(struct part *p, size_t n, const int *active, size_t n
     p[i].work = (double)(n > 0 ? n - 1 : 0);
   }
 }
-
-/* Append one import; returns 0 or -1. */
-static int push_import(struct gravity_import **out, size_t *cap, size_t n, const struct gravity_import *g)
-{
-  if (n >= *cap) {
-    size_t c = *cap ? 2 * *cap : 256;
-    struct gravity_import *nn = realloc(*out, c * sizeof *nn);
-    if (!nn) return -1;
-    *out = nn;
-    *cap = c;
-  }
-  (*out)[n] = *g;
-  return 0;
-}
-
-/* Opening parameters for targets with smallest |a_old| a_min. */
-static struct opening opening_for(double a_min, const struct gravity_opts *o)
-{
-  struct opening op;
-  op.bh = !(o->alpha > 0 && a_min > 0 && o->G > 0);
-  op.theta2 = o->theta_first * o->theta_first;
-  op.crit = op.bh ? 0.0 : o->alpha * a_min / o->G;
-  return op;
-}
-
-/* Can node nd be used unopened by every target in the box [lo, hi] with opening parameters op?  The test
-   at the box's nearest point (conservative for all of them); softened nodes are always opened. */
-GRAV_INLINE int export_accepts(const struct tree_grav_node *nd, const double lo[3], const double hi[3],
-                               const struct opening *op)
-{
-  if (cube_overlaps(nd, lo, hi)) return 0;
-  const double r2 = box_point_dist2(lo, hi, nd->com);
-  return r2 >= nd->hs_max * nd->hs_max && !must_open(nd, op, r2);
-}
-
-long gravity_export_let_boxes(const struct tree *t, const double *box, size_t n_box,
-                              const struct gravity_opts *o, struct gravity_import **out, size_t *cap)
-{
-  if (n_box == 0) return 0;
-  struct opening *op = malloc(n_box * sizeof *op);
-  if (!op) return -1;
-  /* the box around all of them with their smallest |a_old|: a node it accepts is accepted by every box */
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, a_min = HUGE_VAL;
-  int n_bh = 0;
-  for (size_t b = 0; b < n_box; ++b) {
-    const double *bx = box + GRAVITY_BOX_LEN * b;
-    for (int d = 0; d < 3; ++d) {
-      if (bx[d] < lo[d]) lo[d] = bx[d];
-      if (bx[3 + d] > hi[d]) hi[d] = bx[3 + d];
-    }
-    if (bx[6] < a_min) a_min = bx[6];
-    op[b] = opening_for(bx[6], o);
-    n_bh += op[b].bh;
-  }
-  const struct opening op_all = opening_for(a_min, o);
-  const int quick = n_bh == 0 || (size_t)n_bh == n_box; /* same criterion in every box */
-  size_t n_out = 0;
-  int no = t->n_nodes > 0 ? 0 : -1;
-  while (no >= 0) {
-    const struct tree_grav_node *nd = &t->grav[no];
-    int accept = quick && export_accepts(nd, lo, hi, &op_all);
-    if (!accept) {
-      accept = 1;
-      for (size_t b = 0; b < n_box && accept; ++b) {
-        const double *bx = box + GRAVITY_BOX_LEN * b;
-        accept = export_accepts(nd, bx, bx + 3, &op[b]);
-      }
-    }
-    if (accept) {
-      struct gravity_import g;
-      memcpy(g.com, nd->com, sizeof g.com);
-      g.mass = nd->mass;
-      memcpy(g.quad, nd->quad, sizeof g.quad);
-      g.eps = nd->hs_max / TREE_SPLINE_PER_EPS;
-      g.side = sqrt(nd->l2);
-      if (push_import(out, cap, n_out++, &g)) goto oom;
-      no = nd->next;
-      continue;
-    }
-    if (nd->child >= 0) {
-      no = nd->child;
-      continue;
-    }
-    for (int k = nd->first; k < nd->first + nd->count; ++k) {
-      struct gravity_import g = {
-          {t->x[k][0], t->x[k][1], t->x[k][2]}, t->mass[k], {0, 0, 0, 0, 0, 0}, t->eps[k], 0};
-      if (push_import(out, cap, n_out++, &g)) goto oom;
-    }
-    no = nd->next;
-  }
-  free(op);
-  return (long)n_out;
-oom:
-  free(op);
-  return -1;
-}
-
-long gravity_export_let(const struct tree *t, const double lo[3], const double hi[3], double a_min,
-                        const struct gravity_opts *o, struct gravity_import **out, size_t *cap)
-{
-  double box[GRAVITY_BOX_LEN] = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], a_min, 0.0};
-  return gravity_export_let_boxes(t, box, 1, o, out, cap);
-}
-
-static struct opening opening_for(double a_min, const struct gravity_opts *o);
 
 long gravity_targets(const struct tree *t, const struct part *p, const int *active, size_t n_active,
                      struct gravity_target *out, int *order)
@@ -676,18 +536,8 @@ void gravity_partial_forces(const struct tree *t, const struct gravity_target *t
     struct ilist *L = &tl_list;
     L->n_node = L->n_pt = 0;
     /* the same group box, a_min and spline radius as the owner's walk (gravity_tree_forces) */
-    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-    double a_min = HUGE_VAL, hs_box = 0;
-    for (size_t m = start[g]; m < start[g + 1]; ++m) {
-      for (int d = 0; d < 3; ++d) {
-        if (tg[m].x[d] < lo[d]) lo[d] = tg[m].x[d];
-        if (tg[m].x[d] > hi[d]) hi[d] = tg[m].x[d];
-      }
-      if (tg[m].a_old < a_min) a_min = tg[m].a_old;
-      if (TREE_SPLINE_PER_EPS * tg[m].eps > hs_box) hs_box = TREE_SPLINE_PER_EPS * tg[m].eps;
-    }
-    const struct opening op = opening_for(a_min, o);
-    if (group_walk(t, lo, hi, hs_box, &op, L)) {
+    const struct group_box b = group_box_of(NULL, NULL, tg + start[g], start[g + 1] - start[g], o);
+    if (group_walk(t, b.lo, b.hi, b.hs_box, &b.op, L)) {
       failed = 1;
       continue;
     }

@@ -17,38 +17,14 @@ struct gravity_opts {
   double theta_first; /**< Barnes-Hut angle used when a_old is unknown (first step), e.g. 0.5 */
 };
 
-/** A multipole or particle imported from another rank (locally essential tree). */
-struct gravity_import {
-  double com[3];
-  double mass;
-  double quad[6]; /**< zero for a particle */
-  double eps;     /**< softening of a particle / largest softening in a node */
-  double side;    /**< 0 for a particle */
-};
-
 /** Accelerations and potentials of the particles listed in active[0..n_active-1] (indices into p),
- *  from the tree (built over p) plus n_imp imported sources.  Writes p[i].a_grav, p[i].pot, p[i].work.
+ *  from the tree (built over p).  Writes p[i].a_grav, p[i].pot, p[i].work (interactions).
  *  Thread-safe over disjoint active lists; uses OpenMP if available. */
 void gravity_tree_forces(const struct tree *t, struct part *p, const int *active, size_t n_active,
-                         const struct gravity_import *imp, size_t n_imp, const struct gravity_opts *o);
+                         const struct gravity_opts *o);
 
 /** Direct summation (reference for tests): all pairs, same softening kernel. */
 void gravity_direct_forces(struct part *p, size_t n, const int *active, size_t n_active, double G);
-
-/** Sources a remote domain with bounding box [lo, hi] needs from this tree: walks the tree with the
- *  opening test evaluated at the point of the box nearest to each node (so it is conservative for
- *  every particle inside) with |a_old| >= a_min; appends nodes that need not be opened and particles of
- *  opened leaves.  Returns the count written to *out (reallocated; *cap updated), or -1 on failure. */
-long gravity_export_let(const struct tree *t, const double lo[3], const double hi[3], double a_min,
-                        const struct gravity_opts *o, struct gravity_import **out, size_t *cap);
-
-/** Length of one target box record of gravity_export_let_boxes: lo[3], hi[3], a_min, (unused). */
-#define GRAVITY_BOX_LEN 8
-
-/** As gravity_export_let for the union of n_box boxes (records of GRAVITY_BOX_LEN doubles: lo, hi and the
- *  smallest |a_old| of the targets inside): a node is exported unopened only if every box accepts it. */
-long gravity_export_let_boxes(const struct tree *t, const double *box, size_t n_box,
-                              const struct gravity_opts *o, struct gravity_import **out, size_t *cap);
 
 /** One target particle sent to another rank for the walk of that rank's tree (gravity_partial_forces). */
 struct gravity_target {

@@ -163,7 +163,7 @@ static int build_node(struct builder *b, int no, int level)
 
 /* Bounding boxes, mass, com, quadrupole, h_max, eps_max bottom-up (children have larger indices than
    their parent), then the walk copies.  bbox_geometry: opening cube from the bounding box instead of the
-   Morton cell (source trees, drifted trees). */
+   Morton cell (drifted trees). */
 static void compute_moments(struct tree *t, int bbox_geometry)
 {
   for (int no = t->n_nodes - 1; no >= 0; --no) {
@@ -172,11 +172,10 @@ static void compute_moments(struct tree *t, int bbox_geometry)
            bmax[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, h_max = 0, eps_max = 0;
     if (nd->child < 0) {
       for (int k = nd->first; k < nd->first + nd->count; ++k) {
-        const double ext = t->src_side ? t->src_side[k] : 0.0;
         for (int d = 0; d < 3; ++d) {
           s[d] += t->mass[k] * t->x[k][d];
-          if (t->x[k][d] - ext < bmin[d]) bmin[d] = t->x[k][d] - ext;
-          if (t->x[k][d] + ext > bmax[d]) bmax[d] = t->x[k][d] + ext;
+          if (t->x[k][d] < bmin[d]) bmin[d] = t->x[k][d];
+          if (t->x[k][d] > bmax[d]) bmax[d] = t->x[k][d];
         }
         m += t->mass[k];
         if (t->h && t->h[k] > h_max) h_max = t->h[k];
@@ -204,14 +203,14 @@ static void compute_moments(struct tree *t, int bbox_geometry)
     nd->h_max = h_max;
     nd->eps_max = eps_max;
 
-    /* traceless quadrupole about com: sum m (3 d d - d^2 1) (+ the sources' own / children's) */
+    /* traceless quadrupole about com: sum m (3 d d - d^2 1) (+ the children's own) */
     double qd[6] = {0, 0, 0, 0, 0, 0};
     const int leaf = nd->child < 0;
     const int lo = leaf ? nd->first : nd->child, hi = leaf ? nd->first + nd->count : nd->child + nd->n_child;
     for (int k = lo; k < hi; ++k) {
       const double *pos = leaf ? t->x[k] : t->nodes[k].com;
       const double mk = leaf ? t->mass[k] : t->nodes[k].mass;
-      const double *qk = leaf ? (t->src_quad ? t->src_quad[k] : NULL) : t->nodes[k].quad;
+      const double *qk = leaf ? NULL : t->nodes[k].quad;
       const double dx = pos[0] - nd->com[0], dy = pos[1] - nd->com[1], dz = pos[2] - nd->com[2];
       const double r2 = dx * dx + dy * dy + dz * dz;
       qd[0] += mk * (3 * dx * dx - r2);
@@ -275,7 +274,7 @@ static int ensure(void *pptr, size_t n, size_t sz)
   return 0;
 }
 
-/* Sort t->x, mass, eps, h (and source arrays), already filled in input order, into Morton order and build
+/* Sort t->x, mass, eps, h, already filled in input order, into Morton order and build
    the nodes.  The key cube is [0, longest box side)^3 if periodic, else the bounding cube of the points. */
 static int build_sorted(struct tree *t, int leaf_size, int bbox_geometry)
 {
@@ -303,15 +302,15 @@ static int build_sorted(struct tree *t, int leaf_size, int bbox_geometry)
       lo[d] = 0.5 * (mn[d] + mx[d]) - 0.5 * side;
   }
 
-  /* scratch: 2n keys, n ints, 6n doubles */
-  const size_t need = n * (2 * sizeof(uint64_t) + 6 * sizeof(double) + sizeof(int)) + 64;
+  /* scratch: 2n keys, n ints, 3n doubles */
+  const size_t need = n * (2 * sizeof(uint64_t) + 3 * sizeof(double) + sizeof(int)) + 64;
   if (need > t->scratch_bytes) {
     if (ensure(&t->scratch, need, 1)) return -1;
     t->scratch_bytes = need;
   }
   uint64_t *key = t->scratch;
   double *tmp = (double *)(key + 2 * n);
-  int *tmp_idx = (int *)(tmp + 6 * n);
+  int *tmp_idx = (int *)(tmp + 3 * n);
 
   const double scale = MORTON_CELLS / side;
   for (size_t k = 0; k < n; ++k) {
@@ -333,18 +332,12 @@ static int build_sorted(struct tree *t, int leaf_size, int bbox_geometry)
   for (size_t k = 0; k < n; ++k)
     memcpy(xs[k], t->x[t->index[k]], sizeof xs[k]);
   memcpy(t->x, xs, n * sizeof *t->x);
-  double *arrays[4] = {t->mass, t->eps, t->h, t->src_side};
-  for (int a = 0; a < 4; ++a) {
+  double *arrays[3] = {t->mass, t->eps, t->h};
+  for (int a = 0; a < 3; ++a) {
     if (!arrays[a]) continue;
     for (size_t k = 0; k < n; ++k)
       tmp[k] = arrays[a][t->index[k]];
     memcpy(arrays[a], tmp, n * sizeof *tmp);
-  }
-  if (t->src_quad) {
-    double(*qs)[6] = (double(*)[6])tmp;
-    for (size_t k = 0; k < n; ++k)
-      memcpy(qs[k], t->src_quad[t->index[k]], sizeof qs[k]);
-    memcpy(t->src_quad, qs, n * sizeof *qs);
   }
 
   t->n_nodes = 0;
@@ -400,8 +393,8 @@ static int build_sorted(struct tree *t, int leaf_size, int bbox_geometry)
   return 0;
 }
 
-/* Per-particle arrays for n entries (reused when large enough); h and source arrays on demand. */
-static int alloc_arrays(struct tree *t, size_t n, int with_h, int with_src)
+/* Per-particle arrays for n entries (reused when large enough); h on demand. */
+static int alloc_arrays(struct tree *t, size_t n, int with_h)
 {
   if (n > t->cap_n || !t->index) {
     const size_t m = n > 0 ? n : 1;
@@ -410,25 +403,12 @@ static int alloc_arrays(struct tree *t, size_t n, int with_h, int with_src)
         ensure(&t->eps, m, sizeof *t->eps))
       return -1;
     if (t->h && ensure(&t->h, m, sizeof *t->h)) return -1;
-    if (t->src_quad &&
-        (ensure(&t->src_quad, m, sizeof *t->src_quad) || ensure(&t->src_side, m, sizeof *t->src_side)))
-      return -1;
     t->cap_n = m;
   }
   if (with_h && !t->h && ensure(&t->h, t->cap_n, sizeof *t->h)) return -1;
   if (!with_h) {
     free(t->h);
     t->h = NULL;
-  }
-  if (with_src && !t->src_quad &&
-      (ensure(&t->src_quad, t->cap_n, sizeof *t->src_quad) ||
-       ensure(&t->src_side, t->cap_n, sizeof *t->src_side)))
-    return -1;
-  if (!with_src) {
-    free(t->src_quad);
-    free(t->src_side);
-    t->src_quad = NULL;
-    t->src_side = NULL;
   }
   return 0;
 }
@@ -439,7 +419,7 @@ int tree_rebuild(struct tree *t, const struct part *p, const struct gas *gas, si
   t->n = n;
   for (int d = 0; d < 3; ++d)
     t->box_size[d] = box_size && box_size[0] > 0 ? box_size[d] : 0;
-  if (alloc_arrays(t, n, gas != NULL, 0)) goto fail;
+  if (alloc_arrays(t, n, gas != NULL)) goto fail;
   for (size_t k = 0; k < n; ++k) {
     for (int d = 0; d < 3; ++d) {
       double xd = p[k].x[d];
@@ -467,34 +447,6 @@ int tree_build(struct tree *t, const struct part *p, const struct gas *gas, size
   return tree_rebuild(t, p, gas, n, box_size, leaf_size);
 }
 
-int tree_rebuild_sources(struct tree *t, const double (*x)[3], const double *mass, const double *eps,
-                         const double (*quad)[6], const double *side, size_t n, int leaf_size)
-{
-  t->n = n;
-  t->box_size[0] = t->box_size[1] = t->box_size[2] = 0;
-  const int with_src = quad != NULL && side != NULL;
-  if (alloc_arrays(t, n, 0, with_src)) goto fail;
-  memcpy(t->x, x, n * sizeof *t->x);
-  memcpy(t->mass, mass, n * sizeof *t->mass);
-  memcpy(t->eps, eps, n * sizeof *t->eps);
-  if (with_src) {
-    memcpy(t->src_quad, quad, n * sizeof *t->src_quad);
-    memcpy(t->src_side, side, n * sizeof *t->src_side);
-  }
-  if (build_sorted(t, leaf_size, with_src)) goto fail;
-  return 0;
-fail:
-  tree_free(t);
-  return -1;
-}
-
-int tree_build_sources(struct tree *t, const double (*x)[3], const double *mass, const double *eps,
-                       const double (*quad)[6], const double *side, size_t n, int leaf_size)
-{
-  memset(t, 0, sizeof *t);
-  return tree_rebuild_sources(t, x, mass, eps, quad, side, n, leaf_size);
-}
-
 void tree_free(struct tree *t)
 {
   free(t->nodes);
@@ -505,8 +457,6 @@ void tree_free(struct tree *t)
   free(t->eps);
   free(t->ngb);
   free(t->grav);
-  free(t->src_quad);
-  free(t->src_side);
   free(t->scratch);
   free(t->rank);
   free(t->groups);

@@ -80,9 +80,7 @@ struct tree {
   double box_size[3];          /**< periodic box sides for neighbour search (all 0: open boundaries) */
   struct tree_ngb_node *ngb;   /**< walk copies of the nodes for neighbour search */
   struct tree_grav_node *grav; /**< walk copies of the nodes for gravity */
-  double (*src_quad)[6]; /**< source trees only: quadrupole of each source in Morton order (else NULL) */
-  double *src_side;      /**< source trees only: extent (side) of each source (else NULL) */
-  int *rank;             /**< inverse of index: rank[i] = Morton position of particle i */
+  int *rank;                   /**< inverse of index: rank[i] = Morton position of particle i */
   int *groups; /**< gravity target groups: nodes with count <= TREE_GROUP_MAX whose parent has more */
   int n_groups;
   size_t cap_n;  /**< capacity of the per-particle arrays (kept by tree_rebuild) */
@@ -110,15 +108,6 @@ uint64_t tree_morton_spread3(uint64_t v);
  *  builds (every step) avoid fresh allocations and page faults. */
 int tree_rebuild(struct tree *t, const struct part *p, const struct gas *gas, size_t n,
                  const double *box_size, int leaf_size);
-
-/** Build over generic gravity sources (e.g. imported LET nodes): source k has position x[k], mass,
- *  softening eps, and optionally (quad, side not NULL) a quadrupole about x[k] and an extent side[k]
- *  (the node bounding boxes then include x[k] +- side[k]).  Open boundaries.  Returns 0 or -1. */
-int tree_build_sources(struct tree *t, const double (*x)[3], const double *mass, const double *eps,
-                       const double (*quad)[6], const double *side, size_t n, int leaf_size);
-/** tree_build_sources reusing the buffers of t (a previous tree or zero-initialised). */
-int tree_rebuild_sources(struct tree *t, const double (*x)[3], const double *mass, const double *eps,
-                         const double (*quad)[6], const double *side, size_t n, int leaf_size);
 
 /** Refresh the positions from p (same particles as at the build, e.g. after a drift) and recompute
  *  bounding boxes and moments; the topology is kept, the opening cube becomes each node's bounding cube. */

@@ -1,12 +1,15 @@
 /* Tree gravity and neighbour search against references:
  *   kernel     GADGET-2 spline (Springel 2005 eq. 4) vs its closed form, Poisson's equation with the
  *              cubic spline density, exactly Newtonian beyond h = 2.8 eps;
- *   multipole  a node's exported monopole + quadrupole vs moments summed here, and the force from it vs
- *              the expansion evaluated here (and closer to direct summation than the monopole alone);
+ *   multipole  the root node's monopole + quadrupole vs moments summed here, and the force from it on a far
+ *              target record (gravity_partial_forces, the other-rank walk) vs the expansion evaluated here
+ *              (and closer to direct summation than the monopole alone);
  *   ngb        tree_ngb_ball / tree_ngb_sym equal brute force (open and periodic, random H);
  *   hernquist  N = 2e4 Hernquist sphere: relative criterion alpha = 0.005 after a theta pass, median and
  *              99th-percentile relative force error vs direct summation, momentum, thread invariance;
- *   let        forces on half A from tree A + the LET exported by tree B vs direct summation.
+ *   split      particles cut in two halves A, B at the median Morton key (trees in one key cube, as the
+ *              ranks' trees): own walk + the other half's walk of the targets (gravity_targets,
+ *              gravity_partial_forces: the multi-rank path) vs direct summation and vs the single tree.
  * Usage: test_gravity <section>. */
 #include <math.h>
 #include <stdint.h>
@@ -197,75 +200,62 @@ static void test_multipole(void)
   }
   struct tree t;
   CHECK(tree_build(&t, c, NULL, NC, 0, 8) == 0, "tree_build failed");
-  CHECK(fabs(t.nodes[0].mass - M) < 1e-13 * M, "root mass %g vs %g", t.nodes[0].mass, M);
-
-  /* export towards a point far away with a loose criterion: the root alone */
-  const double target[3] = {6.0, -4.0, 5.0};
-  struct gravity_opts o = {.G = 2.5, .alpha = 0, .theta_first = 0.9};
-  struct gravity_import *imp = NULL;
-  size_t cap = 0;
-  long n_imp = gravity_export_let(&t, target, target, 0, &o, &imp, &cap);
-  CHECK(n_imp == 1, "expected the root node alone, got %ld imports", n_imp);
-  if (n_imp >= 1) {
-    const int map[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-    double qerr = 0, qnorm = 0;
-    for (int k = 0; k < 6; ++k) {
-      qerr = fmax(qerr, fabs(imp[0].quad[k] - Q[map[k][0]][map[k][1]]));
-      qnorm = fmax(qnorm, fabs(Q[map[k][0]][map[k][1]]));
-    }
-    CHECK(qerr < 1e-12 * qnorm, "quadrupole differs by %g (norm %g)", qerr, qnorm);
-    CHECK(fabs(imp[0].mass - M) < 1e-13 * M && fabs(imp[0].com[0] - com[0]) < 1e-13 &&
-              fabs(imp[0].com[1] - com[1]) < 1e-13 && fabs(imp[0].com[2] - com[2]) < 1e-13,
-          "monopole differs");
-    printf("multipole: root node M = %.6f, max |Q - Q_ref| = %.1e (|Q| = %.3f)\n", imp[0].mass, qerr, qnorm);
-
-    /* target particle alone in its own tree + the import */
-    struct part tp;
-    memset(&tp, 0, sizeof tp);
-    memcpy(tp.x, target, sizeof tp.x);
-    tp.mass = 1e-3;
-    tp.eps = 0.01;
-    struct tree tt;
-    tree_build(&tt, &tp, NULL, 1, 0, 8);
-    int act = 0;
-    gravity_tree_forces(&tt, &tp, &act, 1, imp, 1, &o);
-    /* expansion evaluated here: phi = -G (M/r + r.Q.r / (2 r^5)), a = -grad phi, r = x - com */
-    double r[3] = {target[0] - com[0], target[1] - com[1], target[2] - com[2]}, rn = norm3(r);
-    double Qr[3] = {0, 0, 0}, rQr = 0;
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b)
-        Qr[a] += Q[a][b] * r[b];
-      rQr += r[a] * Qr[a];
-    }
-    double a_exp[3], a_mono[3], a_dir[3] = {0, 0, 0};
-    for (int a = 0; a < 3; ++a) {
-      a_mono[a] = -o.G * M * r[a] / pow(rn, 3);
-      a_exp[a] = a_mono[a] + o.G * (Qr[a] / pow(rn, 5) - 2.5 * rQr * r[a] / pow(rn, 7));
-    }
-    const double pot_exp = -o.G * (M / rn + 0.5 * rQr / pow(rn, 5));
-    for (int i = 0; i < NC; ++i) {
-      double d[3] = {c[i].x[0] - target[0], c[i].x[1] - target[1], c[i].x[2] - target[2]};
-      double dn = norm3(d);
-      for (int a = 0; a < 3; ++a)
-        a_dir[a] += o.G * c[i].mass * d[a] / pow(dn, 3);
-    }
-    double e_exp[3], e_mono[3], e_quad[3];
-    for (int a = 0; a < 3; ++a) {
-      e_exp[a] = tp.a_grav[a] - a_exp[a];
-      e_mono[a] = a_mono[a] - a_dir[a];
-      e_quad[a] = tp.a_grav[a] - a_dir[a];
-    }
-    const double rel = norm3(e_exp) / norm3(a_exp);
-    printf(
-        "multipole: |a - expansion|/|a| = %.2e, pot error %.2e; vs direct: monopole %.2e, +quadrupole %.2e\n",
-        rel, fabs(tp.pot / pot_exp - 1), norm3(e_mono) / norm3(a_dir), norm3(e_quad) / norm3(a_dir));
-    CHECK(rel < 1e-13, "force from a node differs from its expansion: %g", rel);
-    CHECK(fabs(tp.pot / pot_exp - 1) < 1e-13, "potential from a node differs from its expansion");
-    CHECK(norm3(e_quad) < 0.2 * norm3(e_mono), "quadrupole does not improve on the monopole");
-    CHECK(tp.work == 1, "work = %g, expected 1 interaction", tp.work);
-    tree_free(&tt);
+  const struct tree_grav_node *root = &t.grav[0];
+  CHECK(fabs(t.nodes[0].mass - M) < 1e-13 * M && fabs(root->mass - M) < 1e-13 * M, "root mass %g vs %g",
+        root->mass, M);
+  const int map[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  double qerr = 0, qnorm = 0;
+  for (int k = 0; k < 6; ++k) {
+    qerr = fmax(qerr, fabs(root->quad[k] - Q[map[k][0]][map[k][1]]));
+    qerr = fmax(qerr, fabs(t.nodes[0].quad[k] - Q[map[k][0]][map[k][1]]));
+    qnorm = fmax(qnorm, fabs(Q[map[k][0]][map[k][1]]));
   }
-  free(imp);
+  CHECK(qerr < 1e-12 * qnorm, "quadrupole differs by %g (norm %g)", qerr, qnorm);
+  CHECK(fabs(root->com[0] - com[0]) < 1e-13 && fabs(root->com[1] - com[1]) < 1e-13 &&
+            fabs(root->com[2] - com[2]) < 1e-13,
+        "centre of mass differs");
+  printf("multipole: root node M = %.6f, max |Q - Q_ref| = %.1e (|Q| = %.3f)\n", root->mass, qerr, qnorm);
+
+  /* a far target record, as another rank sends it, with a loose Barnes-Hut criterion: the root alone */
+  const double target[3] = {6.0, -4.0, 5.0};
+  const struct gravity_opts o = {.G = 2.5, .alpha = 0, .theta_first = 0.9};
+  const struct gravity_target tg = {{target[0], target[1], target[2]}, 0.0, 0.01, 0, 0};
+  struct gravity_partial res;
+  gravity_partial_forces(&t, &tg, 1, &o, &res);
+  /* expansion evaluated here: phi = -G (M/r + r.Q.r / (2 r^5)), a = -grad phi, r = x - com */
+  double r[3] = {target[0] - com[0], target[1] - com[1], target[2] - com[2]}, rn = norm3(r);
+  double Qr[3] = {0, 0, 0}, rQr = 0;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b)
+      Qr[a] += Q[a][b] * r[b];
+    rQr += r[a] * Qr[a];
+  }
+  double a_exp[3], a_mono[3], a_dir[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    a_mono[a] = -o.G * M * r[a] / pow(rn, 3);
+    a_exp[a] = a_mono[a] + o.G * (Qr[a] / pow(rn, 5) - 2.5 * rQr * r[a] / pow(rn, 7));
+  }
+  const double pot_exp = -o.G * (M / rn + 0.5 * rQr / pow(rn, 5));
+  for (int i = 0; i < NC; ++i) {
+    double d[3] = {c[i].x[0] - target[0], c[i].x[1] - target[1], c[i].x[2] - target[2]};
+    double dn = norm3(d);
+    for (int a = 0; a < 3; ++a)
+      a_dir[a] += o.G * c[i].mass * d[a] / pow(dn, 3);
+  }
+  double e_exp[3], e_mono[3], e_quad[3];
+  for (int a = 0; a < 3; ++a) {
+    e_exp[a] = res.a[a] - a_exp[a];
+    e_mono[a] = a_mono[a] - a_dir[a];
+    e_quad[a] = res.a[a] - a_dir[a];
+  }
+  const double rel = norm3(e_exp) / norm3(a_exp);
+  printf(
+      "multipole: |a - expansion|/|a| = %.2e, pot error %.2e; vs direct: monopole %.2e, +quadrupole %.2e\n",
+      rel, fabs(res.pot / pot_exp - 1), norm3(e_mono) / norm3(a_dir), norm3(e_quad) / norm3(a_dir));
+  CHECK(rel < 1e-13, "force from a node differs from its expansion: %g", rel);
+  CHECK(fabs(res.pot / pot_exp - 1) < 1e-13, "potential from a node differs from its expansion");
+  CHECK(norm3(e_quad) < 0.2 * norm3(e_mono), "quadrupole does not improve on the monopole");
+  CHECK(res.n_int == 1, "n_int = %g, expected 1 interaction (the root)", res.n_int);
   tree_free(&t);
 }
 
@@ -386,6 +376,12 @@ static void test_ngb(void)
 #define THETA_FIRST 0.5
 
 static const double MED_MAX = 1e-3, P99_MAX = 1e-2;
+/* Split walks vs the single tree: they differ only where a cell cut by the split (the root's path to the
+   median key: 6 cells here) is accepted whole by the single tree but as its two parts by the split ones, or
+   opened by one and not the other: a change of one term's multipole error, far below the tree's error vs
+   direct summation (median 2.6e-4).  Measured (N = 2e4 Hernquist): median 1.7e-6, max 2.3e-4; bounds ~5x
+   that. */
+static const double SPLIT_VS_ONE_MED = 1e-5, SPLIT_VS_ONE_MAX = 1e-3;
 
 static void set_a_old(struct part *p, size_t n)
 {
@@ -416,7 +412,7 @@ static void test_hernquist(void)
   struct tree t;
   CHECK(tree_build(&t, p, NULL, n, 0, 8) == 0, "tree_build failed");
   double med, p99;
-  gravity_tree_forces(&t, p, act, n, NULL, 0, &o); /* a_old = 0: Barnes-Hut */
+  gravity_tree_forces(&t, p, act, n, &o); /* a_old = 0: Barnes-Hut */
   force_errors(p, (const double(*)[3])a_dir, n, &med, &p99);
   double work = 0;
   for (size_t i = 0; i < n; ++i)
@@ -425,7 +421,7 @@ static void test_hernquist(void)
          THETA_FIRST, med, p99, work / n);
 
   set_a_old(p, n);
-  gravity_tree_forces(&t, p, act, n, NULL, 0, &o);
+  gravity_tree_forces(&t, p, act, n, &o);
   force_errors(p, (const double(*)[3])a_dir, n, &med, &p99);
   work = 0;
   double mom[3] = {0, 0, 0}, sum_ma = 0, *pe = malloc(n * sizeof *pe);
@@ -455,11 +451,11 @@ static void test_hernquist(void)
   double(*a1)[3] = malloc(n * sizeof *a1);
   const int nt = omp_get_max_threads();
   omp_set_num_threads(1);
-  gravity_tree_forces(&t, p, act, n, NULL, 0, &o);
+  gravity_tree_forces(&t, p, act, n, &o);
   for (size_t i = 0; i < n; ++i)
     memcpy(a1[i], p[i].a_grav, sizeof a1[i]);
   omp_set_num_threads(2);
-  gravity_tree_forces(&t, p, act, n, NULL, 0, &o);
+  gravity_tree_forces(&t, p, act, n, &o);
   size_t differ = 0;
   for (size_t i = 0; i < n; ++i)
     differ += memcmp(a1[i], p[i].a_grav, sizeof a1[i]) != 0;
@@ -476,9 +472,62 @@ static void test_hernquist(void)
   free(p);
 }
 
-/* ---------------------------------------------------------------- LET */
+/* ---------------------------------------------------------------- split */
 
-static void test_let(void)
+/* Build t over p[0..n) in the key cube [lo, lo + side)^3 (the ranks' common cube). */
+static int build_in_cube(struct tree *t, const struct part *p, size_t n, const double lo[3], double side)
+{
+  if (tree_build(t, p, NULL, n, 0, 8)) return -1;
+  memcpy(t->key_lo, lo, sizeof t->key_lo);
+  t->key_side = side;
+  return tree_rebuild(t, p, NULL, n, 0, 8);
+}
+
+struct keyed_index {
+  uint64_t key;
+  size_t i;
+};
+
+static int cmp_keyed_index(const void *a, const void *b)
+{
+  const uint64_t x = ((const struct keyed_index *)a)->key, y = ((const struct keyed_index *)b)->key;
+  return (x > y) - (x < y);
+}
+
+/* Forces on the n_own particles q (indices orig into the full set) from their own tree plus the other
+   half's tree walked for their target records; added to a_sum/pot_sum/work_sum[orig[i]]. */
+static void half_forces(struct part *q, size_t n_own, const size_t *orig, const struct tree *t_own,
+                        const struct tree *t_other, const struct gravity_opts *o, double (*a_sum)[3],
+                        double *pot_sum, double *work_sum)
+{
+  int *act = malloc(n_own * sizeof *act), *order = malloc(n_own * sizeof *order);
+  struct gravity_target *tg = malloc(n_own * sizeof *tg);
+  struct gravity_partial *res = malloc(n_own * sizeof *res);
+  for (size_t i = 0; i < n_own; ++i)
+    act[i] = (int)i;
+  gravity_tree_forces(t_own, q, act, n_own, o);
+  for (size_t i = 0; i < n_own; ++i) {
+    memcpy(a_sum[orig[i]], q[i].a_grav, sizeof a_sum[0]);
+    pot_sum[orig[i]] = q[i].pot;
+    work_sum[orig[i]] = q[i].work;
+  }
+  const long n_grp = gravity_targets(t_own, q, act, n_own, tg, order);
+  CHECK(n_grp > 0, "gravity_targets failed");
+  gravity_partial_forces(t_other, tg, n_own, o, res);
+  for (size_t m = 0; m < n_own; ++m) {
+    const size_t i = orig[order[m]];
+    for (int d = 0; d < 3; ++d)
+      a_sum[i][d] += res[m].a[d];
+    pot_sum[i] += res[m].pot;
+    work_sum[i] += res[m].n_int;
+  }
+  free(act);
+  free(order);
+  free(tg);
+  free(res);
+}
+
+static void test_split(void)
 {
   const size_t n = N_HQ;
   struct part *p = hernquist(n, 100.0, EPS_HQ, 777);
@@ -488,73 +537,113 @@ static void test_let(void)
   const struct gravity_opts o = {.G = 1.0, .alpha = ALPHA, .theta_first = THETA_FIRST};
   gravity_direct_forces(p, n, act, n, o.G);
   set_a_old(p, n); /* exact |a| as a_old */
+  double(*a_dir)[3] = malloc(n * sizeof *a_dir);
+  for (size_t i = 0; i < n; ++i)
+    memcpy(a_dir[i], p[i].a_grav, sizeof a_dir[i]);
 
-  /* split: A = x < 0, B = x >= 0 */
-  struct part *pa = malloc(n * sizeof *pa), *pb = malloc(n * sizeof *pb);
-  size_t na = 0, nb = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (p[i].x[0] < 0)
-      pa[na++] = p[i];
-    else
-      pb[nb++] = p[i];
-  }
-  double(*a_dir)[3] = malloc(na * sizeof *a_dir);
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, a_min = HUGE_VAL;
-  for (size_t i = 0; i < na; ++i) {
-    memcpy(a_dir[i], pa[i].a_grav, sizeof a_dir[i]);
+  /* common key cube: the bounding cube of all particles */
+  double mn[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, mx[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, side = 0, lo[3];
+  for (size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) {
-      lo[d] = fmin(lo[d], pa[i].x[d]);
-      hi[d] = fmax(hi[d], pa[i].x[d]);
+      mn[d] = fmin(mn[d], p[i].x[d]);
+      mx[d] = fmax(mx[d], p[i].x[d]);
     }
-    a_min = fmin(a_min, pa[i].a_old);
+  for (int d = 0; d < 3; ++d)
+    side = fmax(side, mx[d] - mn[d]);
+  side *= 1.0 + 1e-6;
+  for (int d = 0; d < 3; ++d)
+    lo[d] = 0.5 * (mn[d] + mx[d]) - 0.5 * side;
+
+  /* A: the n/2 smallest Morton keys (2^21 cells per axis, the interleaving of tree.c), B: the rest */
+  struct keyed_index *ki = malloc(n * sizeof *ki);
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t ic[3];
+    for (int d = 0; d < 3; ++d) {
+      const double f = fmin(fmax((p[i].x[d] - lo[d]) / side * 2097152.0, 0.0), 2097151.0);
+      ic[d] = (uint64_t)f;
+    }
+    ki[i].key =
+        tree_morton_spread3(ic[0]) << 2 | tree_morton_spread3(ic[1]) << 1 | tree_morton_spread3(ic[2]);
+    ki[i].i = i;
   }
+  qsort(ki, n, sizeof *ki, cmp_keyed_index);
+  const size_t na = n / 2, nb = n - na;
+  struct part *pa = malloc(na * sizeof *pa), *pb = malloc(nb * sizeof *pb);
+  size_t *orig_a = malloc(na * sizeof *orig_a), *orig_b = malloc(nb * sizeof *orig_b);
+  for (size_t k = 0; k < n; ++k) {
+    if (k < na) {
+      orig_a[k] = ki[k].i;
+      pa[k] = p[ki[k].i];
+    } else {
+      orig_b[k - na] = ki[k].i;
+      pb[k - na] = p[ki[k].i];
+    }
+  }
+  CHECK(ki[na - 1].key < ki[na].key, "the median key is shared by both halves");
+  free(ki);
+
   struct tree ta, tb, tall;
-  tree_build(&ta, pa, NULL, na, 0, 8);
-  tree_build(&tb, pb, NULL, nb, 0, 8);
-  tree_build(&tall, p, NULL, n, 0, 8);
-  struct gravity_import *imp = NULL;
-  size_t cap = 0;
-  long n_imp = gravity_export_let(&tb, lo, hi, a_min, &o, &imp, &cap);
-  CHECK(n_imp > 0 && (size_t)n_imp < nb, "LET has %ld entries for %zu remote particles", n_imp, nb);
-  double m_imp = 0, m_b = 0;
-  for (long k = 0; k < n_imp; ++k)
-    m_imp += imp[k].mass;
-  for (size_t i = 0; i < nb; ++i)
-    m_b += pb[i].mass;
-  CHECK(fabs(m_imp / m_b - 1) < 1e-12, "LET mass %g vs remote mass %g", m_imp, m_b);
+  CHECK(build_in_cube(&ta, pa, na, lo, side) == 0 && build_in_cube(&tb, pb, nb, lo, side) == 0 &&
+            build_in_cube(&tall, p, n, lo, side) == 0,
+        "tree_build failed");
+  double(*a_split)[3] = malloc(n * sizeof *a_split), *pot_split = malloc(n * sizeof *pot_split),
+  *work_split = malloc(n * sizeof *work_split);
+  half_forces(pa, na, orig_a, &ta, &tb, &o, a_split, pot_split, work_split);
+  half_forces(pb, nb, orig_b, &tb, &ta, &o, a_split, pot_split, work_split);
 
-  int *act_a = malloc(na * sizeof *act_a);
-  for (size_t i = 0; i < na; ++i)
-    act_a[i] = (int)i;
-  gravity_tree_forces(&ta, pa, act_a, na, imp, (size_t)n_imp, &o);
+  /* vs direct summation */
+  struct part *ps = malloc(n * sizeof *ps);
+  memcpy(ps, p, n * sizeof *ps);
+  for (size_t i = 0; i < n; ++i)
+    memcpy(ps[i].a_grav, a_split[i], sizeof ps[i].a_grav);
   double med, p99;
-  force_errors(pa, (const double(*)[3])a_dir, na, &med, &p99);
+  force_errors(ps, (const double(*)[3])a_dir, n, &med, &p99);
   double work = 0;
-  for (size_t i = 0; i < na; ++i)
-    work += pa[i].work;
+  for (size_t i = 0; i < n; ++i)
+    work += work_split[i];
+  printf("split: %zu + %zu particles at the median Morton key; own walk + other half's walk vs direct: "
+         "median %.2e (< %.0e), 99%% %.2e (< %.0e), %.1f interactions/particle\n",
+         na, nb, med, MED_MAX, p99, P99_MAX, work / (double)n);
+  CHECK(med < MED_MAX && p99 < P99_MAX, "split forces: median %g, 99%% %g", med, p99);
+
+  /* vs the single tree over all particles (same cube, same a_old) */
+  gravity_tree_forces(&tall, p, act, n, &o);
+  double work_one = 0, max_da = 0, max_dpot = 0, *da = malloc(n * sizeof *da);
+  size_t n_differ = 0;
+  for (size_t i = 0; i < n; ++i) {
+    work_one += p[i].work;
+    const double d[3] = {a_split[i][0] - p[i].a_grav[0], a_split[i][1] - p[i].a_grav[1],
+                         a_split[i][2] - p[i].a_grav[2]};
+    da[i] = norm3(d) / norm3(p[i].a_grav);
+    n_differ += da[i] > 1e-12;
+    max_da = fmax(max_da, da[i]);
+    max_dpot = fmax(max_dpot, fabs(pot_split[i] / p[i].pot - 1));
+  }
+  const double med_da = percentile(da, n, 0.5), p99_da = percentile(da, n, 0.99);
+  int n_cut = 0; /* cells of the single tree holding both halves (its Morton order is A then B) */
+  for (int no = 0; no < tall.n_nodes; ++no)
+    n_cut += (size_t)tall.nodes[no].first < na && (size_t)(tall.nodes[no].first + tall.nodes[no].count) > na;
+  const double dwork = work / work_one - 1;
   printf(
-      "let: %zu local + %zu remote particles, LET of %ld entries; local tree + LET vs direct: median %.2e, "
-      "99%% %.2e, %.0f interactions/particle\n",
-      na, nb, n_imp, med, p99, work / na);
-  CHECK(med < MED_MAX && p99 < P99_MAX, "LET forces: median %g, 99%% %g", med, p99);
+      "split vs single tree (%d cells cut): |da|/|a| median %.2e (< %.0e), 99%% %.2e, max %.2e (< %.0e), "
+      "%zu particles above 1e-12, max |dpot/pot| %.2e; interactions %+.3f %% (%.1f vs %.1f per particle)\n",
+      n_cut, med_da, SPLIT_VS_ONE_MED, p99_da, max_da, SPLIT_VS_ONE_MAX, n_differ, max_dpot, 100 * dwork,
+      work / (double)n, work_one / (double)n);
+  CHECK(med_da < SPLIT_VS_ONE_MED && max_da < SPLIT_VS_ONE_MAX,
+        "split forces differ from the single tree's: median %g, max %g", med_da, max_da);
+  CHECK(fabs(dwork) < 0.01, "split walks do %+.2f %% of the single tree's interactions", 100 * dwork);
 
-  /* against the single tree over all particles (same a_old) */
-  gravity_tree_forces(&tall, p, act, n, NULL, 0, &o);
-  double(*a_one)[3] = malloc(na * sizeof *a_one);
-  for (size_t i = 0, k = 0; i < n; ++i)
-    if (p[i].x[0] < 0) memcpy(a_one[k++], p[i].a_grav, sizeof a_one[0]);
-  double med1, p991;
-  force_errors(pa, (const double(*)[3])a_one, na, &med1, &p991);
-  printf("let: local tree + LET vs single tree: median %.2e, 99%% %.2e\n", med1, p991);
-  CHECK(med1 < MED_MAX && p991 < P99_MAX, "LET vs single tree: median %g, 99%% %g", med1, p991);
-
-  free(imp);
   tree_free(&ta);
   tree_free(&tb);
   tree_free(&tall);
-  free(a_one);
+  free(da);
+  free(ps);
+  free(a_split);
+  free(pot_split);
+  free(work_split);
+  free(orig_a);
+  free(orig_b);
   free(a_dir);
-  free(act_a);
   free(pa);
   free(pb);
   free(act);
@@ -564,7 +653,7 @@ static void test_let(void)
 int main(int argc, char **argv)
 {
   if (argc < 2) {
-    fprintf(stderr, "usage: %s kernel|multipole|ngb|hernquist|let\n", argv[0]);
+    fprintf(stderr, "usage: %s kernel|multipole|ngb|hernquist|split\n", argv[0]);
     return 2;
   }
   if (!strcmp(argv[1], "kernel"))
@@ -575,8 +664,8 @@ int main(int argc, char **argv)
     test_ngb();
   else if (!strcmp(argv[1], "hernquist"))
     test_hernquist();
-  else if (!strcmp(argv[1], "let"))
-    test_let();
+  else if (!strcmp(argv[1], "split"))
+    test_split();
   else {
     fprintf(stderr, "unknown section '%s'\n", argv[1]);
     return 2;
