@@ -2,7 +2,8 @@
 # Runs h2gal on the disc galaxy bench/data/host_bench_ic.hdf5 (4e4 particles, 100 Myr, bench/host_bench.yml)
 # on 1 rank and on 2 ranks (one OpenMP thread each) and prints wall time, steps, particle updates,
 # updates/s per core, the 2-rank speed-up and h2gal's time split (bench/run_host_bench.sh).
-# Takes a few minutes per run; not part of the `bench` target.
+# Takes a few minutes per run; not part of the `bench` target.  H2GAL_BENCH_PAIRS=3 (environment) repeats the
+# pair of runs and prints the median speed-up (the speed of a shared machine drifts between runs).
 if(TARGET h2gal)
   add_custom_target(bench_host
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/run_host_bench.sh" $<TARGET_FILE:h2gal>

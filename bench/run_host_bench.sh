@@ -1,7 +1,8 @@
 #!/bin/sh
 # Host benchmark (issue 3): the disc galaxy of bench/data/host_bench_ic.hdf5 with bench/host_bench.yml, on
-# 1 rank and on 2 ranks (OMP_NUM_THREADS=1 each).  Prints wall time, steps, particle updates (sum of the
-# active particles over the steps), updates per second per core, the 2-rank speed-up and h2gal's time split.
+# 1 rank and on 2 ranks (OMP_NUM_THREADS=1 each), H2GAL_BENCH_PAIRS times alternately (default 1).  Prints wall
+# time, steps, particle updates (sum of the active particles over the steps), updates per second per core, the
+# 2-rank speed-up of each pair and their median, and h2gal's time split.
 #
 # usage: run_host_bench.sh H2GAL IC_FILE PARAM_FILE WORK_DIR [MPIEXEC]
 # (the target bench_host of bench/host.cmake runs it; MPIEXEC defaults to mpirun)
@@ -40,18 +41,34 @@ report() {
   return 0
 }
 
-echo "host benchmark: $(grep -c . "$work/host_bench.yml") parameter lines in $work/host_bench.yml, ICs $ic"
-(cd "$work" && rm -rf np1 && mkdir np1 && cd np1 && "$h2gal" ../host_bench.yml > run.log 2>&1)
-report "1 rank " "$work/np1/run.log" 1
-ok1=$?
-(cd "$work" && rm -rf np2 && mkdir np2 && cd np2 &&
-  "$mpiexec" --oversubscribe -np 2 "$h2gal" ../host_bench.yml > run.log 2>&1)
-report "2 ranks" "$work/np2/run.log" 2
-ok2=$?
-if [ $ok1 -eq 0 ] && [ $ok2 -eq 0 ]; then
-  w1=$(grep "h2gal: done:" "$work/np1/run.log" | tail -n 1 | awk '{print $9}')
-  w2=$(grep "h2gal: done:" "$work/np2/run.log" | tail -n 1 | awk '{print $9}')
-  awk -v a="$w1" -v b="$w2" 'BEGIN { printf "2-rank speed-up (wall 1 rank / wall 2 ranks): %.2f\n", a / b }'
+pairs=${H2GAL_BENCH_PAIRS:-1}
+echo "host benchmark: $(grep -c . "$work/host_bench.yml") parameter lines in $work/host_bench.yml, ICs $ic;" \
+  "$pairs pair(s) of runs (H2GAL_BENCH_PAIRS)"
+# alternating 1-rank and 2-rank runs: on a shared machine the speed drifts, so each pair is compared and
+# the median of the pairs' speed-ups is printed
+ratios=""
+k=1
+while [ "$k" -le "$pairs" ]; do
+  (cd "$work" && rm -rf np1 && mkdir np1 && cd np1 && "$h2gal" ../host_bench.yml > run.log 2>&1)
+  report "1 rank " "$work/np1/run.log" 1
+  ok1=$?
+  (cd "$work" && rm -rf np2 && mkdir np2 && cd np2 &&
+    "$mpiexec" --oversubscribe -np 2 "$h2gal" ../host_bench.yml > run.log 2>&1)
+  report "2 ranks" "$work/np2/run.log" 2
+  ok2=$?
+  if [ $ok1 -eq 0 ] && [ $ok2 -eq 0 ]; then
+    w1=$(grep "h2gal: done:" "$work/np1/run.log" | tail -n 1 | awk '{print $9}')
+    w2=$(grep "h2gal: done:" "$work/np2/run.log" | tail -n 1 | awk '{print $9}')
+    r=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.3f", a / b }')
+    ratios="$ratios $r"
+    echo "pair $k: 2-rank speed-up (wall 1 rank / wall 2 ranks): $r"
+  fi
+  k=$((k + 1))
+done
+if [ -n "$ratios" ]; then
+  echo "$ratios" | tr ' ' '\n' | grep . | sort -n | awk '{ v[NR] = $1 } END {
+    med = NR % 2 ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]);
+    printf "2-rank speed-up: median %.2f of %d pair(s) (range %.2f-%.2f)\n", med, NR, v[1], v[NR] }'
 fi
 echo "reference (issue 3): fastest public peer ~5.2e4 updates/s on one core, 1.4x that on 2 ranks;"
 echo "target >= 5.2e4 updates/s per core and >= 1.8x on 2 ranks"
