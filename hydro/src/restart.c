@@ -160,7 +160,7 @@ static int read_one(struct sim *s, const char *path, char *err, size_t errlen)
   uint64_t stored = 0;
   if (!s->p || !s->g || (n_split && !s->domain_split_key) || fread(s->p, sizeof *s->p, h.n, f) != h.n ||
       fread(s->g, sizeof *s->g, h.n_gas, f) != h.n_gas ||
-      fread(s->domain_split_key, sizeof *s->domain_split_key, n_split, f) != n_split ||
+      (n_split && fread(s->domain_split_key, sizeof *s->domain_split_key, n_split, f) != n_split) ||
       fread(&stored, sizeof stored, 1, f) != 1) {
     snprintf(err, errlen, "'%s' is truncated", path);
     fclose(f);
@@ -171,7 +171,7 @@ static int read_one(struct sim *s, const char *path, char *err, size_t errlen)
   sum = fnv1a(sum, &h, sizeof h);
   sum = fnv1a(sum, s->p, h.n * sizeof *s->p);
   sum = fnv1a(sum, s->g, h.n_gas * sizeof *s->g);
-  sum = fnv1a(sum, s->domain_split_key, n_split * sizeof *s->domain_split_key);
+  if (n_split) sum = fnv1a(sum, s->domain_split_key, n_split * sizeof *s->domain_split_key);
   if (sum != stored) {
     snprintf(err, errlen, "'%s' is corrupt (checksum mismatch)", path);
     return -1;

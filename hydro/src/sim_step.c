@@ -14,6 +14,9 @@
  * interaction). */
 #define SPH_WORK_PER_NGB 19.0
 
+/* Smallest ghost margin (factor on H of the ghost layer): covers the growth of H within one density pass. */
+#define GHOST_MARGIN_MIN 1.1
+
 static double wall(void)
 {
   return MPI_Wtime();
@@ -83,7 +86,7 @@ static int sph_forces(struct sim *s, const int *act, size_t n_act, int first, ch
     }
   }
   struct sph_stats st = {0};
-  double margin = s->ghost_margin;
+  double margin = s->ghost_margin, cover = 0.0;
   for (int attempt = 0;; attempt++) {
     double tc = wall();
     if (domain_ghosts_exchange(s, margin, act, n_act, err, errlen)) goto fail;
@@ -94,11 +97,13 @@ static int sph_forces(struct sim *s, const int *act, size_t n_act, int first, ch
     tc = wall();
     sph_density(&s->gas_tree, s->sp, s->sg, act, n_act, dt, &s->sph, &st);
     s->timers.density += wall() - tc;
-    const double cover = domain_ghost_coverage(s, act, n_act);
+    cover = domain_ghost_coverage(s, act, n_act);
     if (cover <= 1.0 || attempt >= 8) break;
     margin *= 1.5 * cover; /* a smoothing length outgrew the ghost layer: widen it and redo */
   }
-  s->ghost_margin = 0.9 * s->ghost_margin + 0.1 * margin;
+  /* next margin: relaxes towards what this step needed (cover x margin: the largest H growth since the
+   * exchange), 5 % above it, never below GHOST_MARGIN_MIN; a single widening no longer sticks */
+  s->ghost_margin = 0.9 * s->ghost_margin + 0.1 * fmax(GHOST_MARGIN_MIN, 1.05 * cover * margin);
   double tc = wall();
   if (domain_ghosts_refresh(s, err, errlen)) goto fail;
   s->timers.comm += wall() - tc;
