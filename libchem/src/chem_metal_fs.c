@@ -123,18 +123,25 @@ double chem_fs_cooling(int coolant, double T_K, const double *n_coll, double *dL
   return chem_fs_cooling_lnT(coolant, T_K, log(T_K), n_coll, dL_dT, dL_dn, x_out);
 }
 
-/* Any number of levels: Gaussian elimination with partial pivoting. */
-static double cooling_general(const chem_fs_coolant_data *c, double T_K, double lnT, const double *n_coll,
-                              double *dL_dT, double *dL_dn, double *x_out)
+/* Rates of the statistical-equilibrium system at T: R[i][j] (level i -> j, collisions and radiative decay)
+   [s^-1], with want_d also dR[p] = dR/dT (p = 0) and dR/dn_c (p = 1 + c), and LE[u] = sum_l A_ul k_B dE_ul
+   (dL/dx_u, 0 above nlev).  Only the nlev x nlev entries of R and dR are written. */
+static void assemble_rates(const chem_fs_coolant_data *c, double T_K, double lnT, const double *n_coll,
+                           int want_d, double R[NL][NL], double dR[NP][NL][NL], double LE[NL])
 {
   const int n = c->nlev;
-  const int want_d = dL_dT || dL_dn;
-  /* R[i][j]: rate i -> j [s^-1]; dR[p][i][j]: d/dT (p = 0), d/dn_c (p = 1 + c) */
-  double R[NL][NL], dR[NP][NL][NL];
-  memset(R, 0, sizeof R);
-  if (want_d) memset(dR, 0, sizeof dR);
-  /* Boltzmann factors (g_u/g_l) exp(-(E_u - E_l)/T) of every pair, once */
-  /* from the n - 1 adjacent-level factors: exp(-(E_u - E_l)/T) = prod_{l<k<=u} a_k */
+  for (int i = 0; i < NL; i++)
+    LE[i] = 0.0;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++)
+      R[i][j] = 0.0;
+  if (want_d)
+    for (int p = 0; p < NP; p++)
+      for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+          dR[p][i][j] = 0.0;
+  /* Boltzmann factors (g_u/g_l) exp(-(E_u - E_l)/T) of every pair from the n - 1 adjacent-level factors:
+     exp(-(E_u - E_l)/T) = prod_{l<k<=u} a_k */
   double B[NL][NL], a[NL];
   const double invT = 1.0 / T_K;
   for (int u = 1; u < n; u++) {
@@ -152,14 +159,15 @@ static double cooling_general(const chem_fs_coolant_data *c, double T_K, double 
     const int u = tr->u, l = tr->l;
     double dq;
     const double q = f * transition_rate(t, T_K, lnT, &dq);
-    dq *= f;
     /* detailed balance: q_lu = q_ul (g_u / g_l) exp(-dE/T) */
-    const double dE = c->E_K[u] - c->E_K[l];
     const double b = B[u][l];
-    const double qu = q * b, dqu = (dq + q * dE / (T_K * T_K)) * b;
+    const double qu = q * b;
     R[u][l] += n_coll[k] * q;
     R[l][u] += n_coll[k] * qu;
     if (want_d) {
+      dq *= f;
+      const double dE = c->E_K[u] - c->E_K[l];
+      const double dqu = (dq + q * dE * invT * invT) * b;
       dR[0][u][l] += n_coll[k] * dq;
       dR[0][l][u] += n_coll[k] * dqu;
       dR[1 + k][u][l] += q;
@@ -167,8 +175,17 @@ static double cooling_general(const chem_fs_coolant_data *c, double T_K, double 
     }
   }
   for (int u = 1; u < n; u++)
-    for (int l = 0; l < u; l++)
+    for (int l = 0; l < u; l++) {
       R[u][l] += c->A[u][l];
+      LE[u] += c->A[u][l] * CHEM_K_B * (c->E_K[u] - c->E_K[l]);
+    }
+}
+
+/* Any number of levels: Gaussian elimination with partial pivoting. */
+static double cooling_general(int n, double R[NL][NL], double dR[NP][NL][NL], const double LE[NL],
+                              double *dL_dT, double *dL_dn, double *x_out)
+{
+  const int want_d = dL_dT || dL_dn;
 
   /* M x = e_0: row 0 is the normalisation, rows i >= 1 the balance of level i */
   double M[NL][NL];
@@ -185,12 +202,9 @@ static double cooling_general(const chem_fs_coolant_data *c, double T_K, double 
   if (!lu_factor(n, M, piv)) return NAN;
   lu_solve(n, M, piv, x);
 
-  double L = 0.0, LE[NL] = {0}; /* LE[u] = sum_l A_ul k dE_ul: dL/dx_u */
-  for (int u = 1; u < n; u++) {
-    for (int l = 0; l < u; l++)
-      LE[u] += c->A[u][l] * CHEM_K_B * (c->E_K[u] - c->E_K[l]);
+  double L = 0.0;
+  for (int u = 1; u < n; u++)
     L += x[u] * LE[u];
-  }
   if (x_out) memcpy(x_out, x, (size_t)n * sizeof(double));
   if (!want_d) return L;
 
@@ -226,54 +240,10 @@ static double cooling_general(const chem_fs_coolant_data *c, double T_K, double 
    2 levels: w_0 = R10, w_1 = R01.  Sums of positive products only: no
    cancellation (the elimination of cooling_general can lose digits when
    the rates span many decades), no pivoting; derivatives by the product rule. */
-static double cooling_small(const chem_fs_coolant_data *c, double T_K, double lnT, const double *n_coll,
+static double cooling_small(int n, double R[NL][NL], double dR[NP][NL][NL], const double LE[NL],
                             double *dL_dT, double *dL_dn, double *x_out)
 {
-  const int n = c->nlev;
   const int want_d = dL_dT || dL_dn;
-  /* R[i][j] rate i -> j [s^-1]; dR[p]: d/dT (p = 0), d/dn_c (p = 1 + c) */
-  double R[3][3] = {{0.0}}, dR[NP][3][3];
-  if (want_d) memset(dR, 0, sizeof dR);
-  const double invT = 1.0 / T_K;
-  double B[3][3]; /* (g_u/g_l) exp(-(E_u - E_l)/T), u > l */
-  {
-    const double a1 = chem_exp(-(c->E_K[1] - c->E_K[0]) * invT);
-    B[1][0] = c->g[1] / c->g[0] * a1;
-    if (n == 3) {
-      const double a2 = chem_exp(-(c->E_K[2] - c->E_K[1]) * invT);
-      B[2][1] = c->g[2] / c->g[1] * a2;
-      B[2][0] = c->g[2] / c->g[0] * (a1 * a2);
-    }
-  }
-  for (int t = c->trans_begin; t < c->trans_begin + c->n_trans; t++) {
-    const chem_fs_transition *tr = &chem_fs_transitions[t];
-    double f;
-    const int k = transition_collider(tr, &f);
-    const int u = tr->u, l = tr->l;
-    double dq;
-    const double q = f * transition_rate(t, T_K, lnT, &dq);
-    /* detailed balance: q_lu = q_ul (g_u / g_l) exp(-dE/T) */
-    const double b = B[u][l];
-    const double qu = q * b;
-    R[u][l] += n_coll[k] * q;
-    R[l][u] += n_coll[k] * qu;
-    if (want_d) {
-      dq *= f;
-      const double dE = c->E_K[u] - c->E_K[l];
-      const double dqu = (dq + q * dE * invT * invT) * b;
-      dR[0][u][l] += n_coll[k] * dq;
-      dR[0][l][u] += n_coll[k] * dqu;
-      dR[1 + k][u][l] += q;
-      dR[1 + k][l][u] += qu;
-    }
-  }
-  double LE[3] = {0.0, 0.0, 0.0}; /* LE[u] = sum_l A_ul k dE_ul: dL/dx_u */
-  for (int u = 1; u < n; u++) {
-    for (int l = 0; l < u; l++) {
-      R[u][l] += c->A[u][l];
-      LE[u] += c->A[u][l] * CHEM_K_B * (c->E_K[u] - c->E_K[l]);
-    }
-  }
   double w[3];
   if (n == 2) {
     w[0] = R[1][0];
@@ -295,7 +265,7 @@ static double cooling_small(const chem_fs_coolant_data *c, double T_K, double ln
   for (int p = 0; p < NP; p++) {
     if (p == 0 && !dL_dT) continue;
     if (p > 0 && !dL_dn) break;
-    const double(*d)[3] = dR[p];
+    const double(*d)[NL] = dR[p];
     double dw[3];
     if (n == 2) {
       dw[0] = d[1][0];
@@ -323,8 +293,10 @@ double chem_fs_cooling_lnT(int coolant, double T_K, double lnT, const double *n_
 {
   if (coolant < 0 || coolant >= CHEM_FS_N_COOLANTS) return NAN;
   const chem_fs_coolant_data *c = &chem_fs_coolant_table[coolant];
-  if (c->nlev >= 2 && c->nlev <= 3) return cooling_small(c, T_K, lnT, n_coll, dL_dT, dL_dn, x_out);
-  return cooling_general(c, T_K, lnT, n_coll, dL_dT, dL_dn, x_out);
+  double R[NL][NL], dR[NP][NL][NL], LE[NL];
+  assemble_rates(c, T_K, lnT, n_coll, dL_dT || dL_dn, R, dR, LE);
+  if (c->nlev >= 2 && c->nlev <= 3) return cooling_small(c->nlev, R, dR, LE, dL_dT, dL_dn, x_out);
+  return cooling_general(c->nlev, R, dR, LE, dL_dT, dL_dn, x_out);
 }
 
 int chem_fs_break_temperatures(double *T_K, int max)
