@@ -93,8 +93,7 @@ static int setup_particles(struct sim *s, char *err, size_t errlen)
       if (q->ic_u_is_temperature) /* u = k T / ((gamma-1) mu m_H) */
         g->u = CHEM_K_B * g->u / ((q->gamma - 1.0) * q->ic_mu * CHEM_M_H) / UNIT_ENERGY_PER_MASS_CGS;
       if (g->u < q->u_min) g->u = q->u_min;
-      if (!(g->h > 0.0)) g->h = q->ic_h_guess;
-      if (!(g->h > 0.0)) g->h = 0.1 * q->h_max;
+      if (!(g->h > 0.0)) g->h = q->ic_h_guess; /* still 0: sph_guess_h after the decomposition */
       if (g->h > q->h_max) g->h = q->h_max;
       g->rho = 0.0;
       g->alpha_visc = q->alpha_visc_fixed >= 0.0 ? q->alpha_visc_fixed : q->alpha_visc_max;
@@ -162,6 +161,12 @@ int sim_init(struct sim *s, const char *param_file, MPI_Comm comm, char *err, si
     fprintf(stderr, "h2gal: warning: SPH:enabled is false; %lld gas particles move collisionlessly\n",
             s->n_gas_total);
   if (domain_decompose(s, 1, err, errlen)) return -1;
+  if (s->prm.sph_on && sph_guess_h(s->p, s->g, s->n_gas, &s->sph)) {
+    snprintf(err, errlen, "first smoothing lengths: out of memory (%zu gas particles)", s->n_gas);
+    return -1;
+  }
+  for (size_t i = 0; i < s->n_gas; i++)
+    if (!(s->g[i].h > 0.0)) s->g[i].h = 0.1 * s->prm.h_max; /* SPH off: a placeholder */
   s->ti_current = 0;
   sim_schedule_outputs(s);
   if (open_stats(s, 0, err, errlen)) return -1;

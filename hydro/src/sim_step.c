@@ -86,7 +86,7 @@ static int sph_forces(struct sim *s, const int *act, size_t n_act, int first, ch
     }
   }
   struct sph_stats st = {0};
-  double margin = s->ghost_margin, cover = 0.0;
+  double margin = s->ghost_margin, cover = 0.0, need = 0.0;
   for (int attempt = 0;; attempt++) {
     double tc = wall();
     if (domain_ghosts_exchange(s, margin, act, n_act, err, errlen)) goto fail;
@@ -98,12 +98,17 @@ static int sph_forces(struct sim *s, const int *act, size_t n_act, int first, ch
     sph_density(&s->gas_tree, s->sp, s->sg, act, n_act, dt, &s->sph, &st);
     s->timers.density += wall() - tc;
     cover = domain_ghost_coverage(s, act, n_act);
+    if (attempt == 0) need = cover * margin; /* the largest H growth since the drift */
     if (cover <= 1.0 || attempt >= 8) break;
-    margin *= 1.5 * cover; /* a smoothing length outgrew the ghost layer: widen it and redo */
+    /* a smoothing length outgrew the ghost layer: redo from the H just found.  Missing ghosts only ever
+     * make H larger, so these H with the usual margin cover the converged ones (one redo, few iterations) */
+    for (size_t k = 0; k < n_act; k++)
+      s->g[act[k]].h = s->sg[act[k]].h;
+    margin = s->ghost_margin;
   }
-  /* next margin: relaxes towards what this step needed (cover x margin: the largest H growth since the
-   * exchange), 5 % above it, never below GHOST_MARGIN_MIN; a single widening no longer sticks */
-  s->ghost_margin = 0.9 * s->ghost_margin + 0.1 * fmax(GHOST_MARGIN_MIN, 1.05 * cover * margin);
+  /* next margin: relaxes towards what this step needed, 5 % above it, never below GHOST_MARGIN_MIN; a
+   * single widening does not stick */
+  s->ghost_margin = 0.9 * s->ghost_margin + 0.1 * fmax(GHOST_MARGIN_MIN, 1.05 * need);
   double tc = wall();
   if (domain_ghosts_refresh(s, err, errlen)) goto fail;
   s->timers.comm += wall() - tc;
@@ -147,19 +152,10 @@ static int gravity_forces(struct sim *s, const int *act, size_t n_act, char *err
   return rc;
 }
 
-static int compute_forces(struct sim *s, const int *act, size_t n_act, size_t n_gas_act, int first, char *err,
-                          size_t errlen)
+/* |a_old| of the relative opening criterion (Springel 2005 eq. 18): the gravitational acceleration just
+   computed */
+static void set_a_old(struct sim *s, const int *act, size_t n_act)
 {
-  if (s->prm.sph_on && s->n_gas_total > 0)
-    if (sph_forces(s, act, n_gas_act, first, err, errlen)) return -1;
-  if (s->prm.gravity_on) {
-    if (gravity_forces(s, act, n_act, err, errlen)) return -1;
-  } else {
-    for (size_t k = 0; k < n_act; k++) {
-      memset(s->p[act[k]].a_grav, 0, sizeof s->p[act[k]].a_grav);
-      if ((size_t)act[k] >= s->n_gas || !s->prm.sph_on) s->p[act[k]].work = 0.0;
-    }
-  }
   for (size_t k = 0; k < n_act; k++) {
     struct part *p = &s->p[act[k]];
     double a2 = 0.0;
@@ -167,6 +163,40 @@ static int compute_forces(struct sim *s, const int *act, size_t n_act, size_t n_
       a2 += p->a_grav[d] * p->a_grav[d];
     p->a_old = sqrt(a2);
   }
+}
+
+static int compute_forces(struct sim *s, const int *act, size_t n_act, size_t n_gas_act, int first, char *err,
+                          size_t errlen)
+{
+  if (s->prm.sph_on && s->n_gas_total > 0)
+    if (sph_forces(s, act, n_gas_act, first, err, errlen)) return -1;
+  if (s->prm.gravity_on) {
+    /* the first forces open nodes by the geometric criterion (no |a_old| yet); as in GADGET-2 they are
+     * computed again with the relative criterion, so that they and their work weights (the first domain
+     * decomposition) are those of the later steps */
+    double *w_sph = first ? malloc((n_act ? n_act : 1) * sizeof *w_sph) : NULL;
+    if (first && !w_sph) {
+      snprintf(err, errlen, "gravity: out of memory");
+      return -1;
+    }
+    for (size_t k = 0; first && k < n_act; k++)
+      w_sph[k] = s->p[act[k]].work;
+    int rc = gravity_forces(s, act, n_act, err, errlen);
+    if (!rc && first && s->grav.alpha > 0.0) {
+      set_a_old(s, act, n_act);
+      for (size_t k = 0; k < n_act; k++)
+        s->p[act[k]].work = w_sph[k];
+      rc = gravity_forces(s, act, n_act, err, errlen);
+    }
+    free(w_sph);
+    if (rc) return -1;
+  } else {
+    for (size_t k = 0; k < n_act; k++) {
+      memset(s->p[act[k]].a_grav, 0, sizeof s->p[act[k]].a_grav);
+      if ((size_t)act[k] >= s->n_gas || !s->prm.sph_on) s->p[act[k]].work = 0.0;
+    }
+  }
+  set_a_old(s, act, n_act);
   return 0;
 }
 

@@ -428,6 +428,39 @@ static void velocity_gradient(const struct density_soa *a, const double vi[3], c
   res->R_cd = R / rho;
 }
 
+/* H of the particles of node nd that have none, from the density of node from (its ancestor or itself). */
+static void guess_h_cells(const struct tree *t, int nd, int from, const struct part *p, struct gas *g,
+                          const struct sph_opts *o)
+{
+  const struct tree_node *c = &t->nodes[nd];
+  if (c->child >= 0 && c->count >= o->n_ngb) {
+    for (int ch = c->child; ch < c->child + c->n_child; ++ch)
+      guess_h_cells(t, ch, t->nodes[ch].count >= o->n_ngb ? ch : nd, p, g, o);
+    return;
+  }
+  const struct tree_node *f = &t->nodes[from];
+  const double rho = f->mass / (f->side * f->side * f->side);
+  for (int k = c->first; k < c->first + c->count; ++k) {
+    const int i = t->index[k];
+    if (g[i].h > 0.0) continue;
+    const double H = cbrt(3.0 * o->n_ngb * p[i].mass / (4.0 * KERNEL_PI * rho));
+    g[i].h = fmin(fmax(H, o->h_min), o->h_max);
+  }
+}
+
+int sph_guess_h(const struct part *p, struct gas *g, size_t n, const struct sph_opts *o)
+{
+  size_t missing = 0;
+  for (size_t i = 0; i < n; i++)
+    missing += !(g[i].h > 0.0);
+  if (!missing) return 0;
+  struct tree t = {0};
+  if (tree_build(&t, p, NULL, n, NULL, 8)) return -1;
+  if (t.n_nodes > 0) guess_h_cells(&t, 0, 0, p, g, o);
+  tree_free(&t);
+  return 0;
+}
+
 /* First H guess of a particle: its (drifted) H within [h_min, h_max]. */
 static double h_guess(const struct gas *gi, const struct sph_opts *o)
 {

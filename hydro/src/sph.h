@@ -43,6 +43,13 @@ struct sph_stats {
 void sph_density(const struct tree *t, struct part *p, struct gas *g, const int *active, size_t n_active,
                  const double *dt_code, const struct sph_opts *o, struct sph_stats *st);
 
+/** First smoothing lengths for gas without one (g[i].h <= 0, e.g. ICs without SmoothingLength): from the
+ *  octree over p[0..n), g[0..n), each particle gets H^3 = 3 N_ngb m / (4 pi rho) with rho = M / l^3 of the
+ *  smallest cell holding >= N_ngb particles, clamped to [h_min, h_max].  The cubic cell volume under-
+ *  estimates rho (so over-estimates H), which the density iteration corrects without new neighbour searches.
+ *  Returns 0, or -1 on allocation failure. */
+int sph_guess_h(const struct part *p, struct gas *g, size_t n, const struct sph_opts *o);
+
 /** Accelerations, entropy rates (viscosity) and conduction rates of the active particles
  *  (Springel & Hernquist 2002 eq. 15 and Springel 2005 eqs. 13-14; Price 2008 eq. 34).
  *  Needs tree_update_h() after sph_density so that the symmetric search sees the new H. */

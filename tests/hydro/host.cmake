@@ -54,7 +54,7 @@ h2gal_host_test(sedov sedov 900 --cells 24 --neighbours 200)
 h2gal_host_test(evrard evrard 900 --cells 20 --neighbours 64 --curve-tol 0.1 --curve-tol-bounce 0.3)
 # eta_grav 0.005: with the default 0.025 the leapfrog drift reaches 5.7e-3 over 100 t_dyn (scales as dt^2)
 h2gal_host_test(equilibrium equilibrium 900 --n 4000 --softening 0.05 --eta 0.005)
-# measured: E_tot 2e-8, momentum 7e-9 M v_rms apart (1 and 2 ranks use the same key cube and the cells cut
+# measured: E_tot 9.5e-10, momentum 9.2e-10 M v_rms apart (1 and 2 ranks use the same key cube and the cells cut
 # by the domain boundary carry the summed multipoles, so both take the same tree decisions)
 h2gal_host_test(ranks ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --etot-tol 1e-7
                 --p-tol 1e-7)
