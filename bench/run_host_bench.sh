@@ -47,6 +47,8 @@ echo "host benchmark: $(grep -c . "$work/host_bench.yml") parameter lines in $wo
 # alternating 1-rank and 2-rank runs: on a shared machine the speed drifts, so each pair is compared and
 # the median of the pairs' speed-ups is printed
 ratios=""
+walls1=""
+walls2=""
 k=1
 while [ "$k" -le "$pairs" ]; do
   (cd "$work" && rm -rf np1 && mkdir np1 && cd np1 && "$h2gal" ../host_bench.yml > run.log 2>&1)
@@ -61,6 +63,8 @@ while [ "$k" -le "$pairs" ]; do
     w2=$(grep "h2gal: done:" "$work/np2/run.log" | tail -n 1 | awk '{print $9}')
     r=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.3f", a / b }')
     ratios="$ratios $r"
+    walls1="$walls1 $w1"
+    walls2="$walls2 $w2"
     echo "pair $k: 2-rank speed-up (wall 1 rank / wall 2 ranks): $r"
   fi
   k=$((k + 1))
@@ -69,6 +73,10 @@ if [ -n "$ratios" ]; then
   echo "$ratios" | tr ' ' '\n' | grep . | sort -n | awk '{ v[NR] = $1 } END {
     med = NR % 2 ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]);
     printf "2-rank speed-up: median %.2f of %d pair(s) (range %.2f-%.2f)\n", med, NR, v[1], v[NR] }'
+  # noise on a shared machine only adds time: the fastest run of each kind is the least disturbed one
+  best1=$(echo "$walls1" | tr ' ' '\n' | grep . | sort -n | head -n 1)
+  best2=$(echo "$walls2" | tr ' ' '\n' | grep . | sort -n | head -n 1)
+  awk -v a="$best1" -v b="$best2" 'BEGIN { printf "2-rank speed-up, fastest against fastest: %.1f s / %.1f s = %.2f\n", a, b, a / b }'
 fi
 echo "reference (issue 3): fastest public peer ~5.2e4 updates/s on one core, 1.4x that on 2 ranks;"
 echo "target >= 5.2e4 updates/s per core and >= 1.8x on 2 ranks"

@@ -253,6 +253,10 @@ static void eval_list(const struct ilist *L, const double x[3], double hs_i, str
   const double *px = L->px, *py = L->py, *pz = L->pz, *pm = L->pm, *phs = L->phs;
   size_t k0 = 0, k1 = 0;
   long n_soft = 0, n_self = 0;
+  /* the pairs within the spline radius, in list order, for the scalar pass (a full rescan of the list if
+     there are more) */
+  enum { SOFT_KEEP = 128 };
+  int soft_idx[SOFT_KEEP];
 #ifdef __SSE2__
   {
     const __m128d X0 = _mm_set1_pd(x0), X1 = _mm_set1_pd(x1), X2 = _mm_set1_pd(x2);
@@ -298,7 +302,12 @@ static void eval_list(const struct ilist *L, const double x[3], double hs_i, str
       vpot = _mm_sub_pd(vpot, _mm_mul_pd(m, rinv));
       const int soft_mask = _mm_movemask_pd(_mm_andnot_pd(newton, _mm_cmpgt_pd(r2, zero)));
       const int self_mask = _mm_movemask_pd(_mm_cmpeq_pd(r2, zero));
-      n_soft += (soft_mask & 1) + (soft_mask >> 1);
+      if (soft_mask) {
+        if ((soft_mask & 1) && n_soft < SOFT_KEEP) soft_idx[n_soft] = (int)k1;
+        n_soft += soft_mask & 1;
+        if ((soft_mask & 2) && n_soft < SOFT_KEEP) soft_idx[n_soft] = (int)k1 + 1;
+        n_soft += soft_mask >> 1;
+      }
       n_self += (self_mask & 1) + (self_mask >> 1);
     }
     ax = hsum(vax);
@@ -320,24 +329,29 @@ static void eval_list(const struct ilist *L, const double x[3], double hs_i, str
       ay += mg * dy;
       az += mg * dz;
       pot -= pm[k] * rinv;
+    } else if (r2 > 0) {
+      if (n_soft < SOFT_KEEP) soft_idx[n_soft] = (int)k;
+      n_soft++;
     } else {
-      n_soft += r2 > 0;
-      n_self += r2 == 0;
+      n_self++;
     }
   }
-  if (n_soft) /* pairs within the spline radius (few): scalar pass */
-    for (size_t k = 0; k < np; ++k) {
-      const double dx = px[k] - x0, dy = py[k] - x1, dz = pz[k] - x2;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double hs = phs[k] > hs_i ? phs[k] : hs_i;
-      if (r2 >= hs * hs || r2 == 0) continue;
-      double phi;
-      const double g = spline_g(sqrt(r2), hs, &phi);
-      ax += pm[k] * g * dx;
-      ay += pm[k] * g * dy;
-      az += pm[k] * g * dz;
-      pot -= pm[k] * phi;
-    }
+  /* pairs within the spline radius: scalar pass, in list order */
+  const size_t n_keep = n_soft <= SOFT_KEEP ? (size_t)n_soft : 0;
+  const size_t n_scan = n_soft > SOFT_KEEP ? np : n_keep;
+  for (size_t q = 0; q < n_scan; ++q) {
+    const size_t k = n_keep ? (size_t)soft_idx[q] : q;
+    const double dx = px[k] - x0, dy = py[k] - x1, dz = pz[k] - x2;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double hs = phs[k] > hs_i ? phs[k] : hs_i;
+    if (r2 >= hs * hs || r2 == 0) continue;
+    double phi;
+    const double g = spline_g(sqrt(r2), hs, &phi);
+    ax += pm[k] * g * dx;
+    ay += pm[k] * g * dy;
+    az += pm[k] * g * dz;
+    pot -= pm[k] * phi;
+  }
   A->a[0] += ax;
   A->a[1] += ay;
   A->a[2] += az;

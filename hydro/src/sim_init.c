@@ -210,11 +210,25 @@ void sim_count_totals(struct sim *s)
   count_totals(s);
 }
 
-/* Potentials of all particles at the current positions, without touching the run's state. */
+/* Potentials of all particles at the current positions, without touching the run's state.  At a
+ * synchronisation point (every particle's step began now, so its force and potential were just evaluated at
+ * these positions) they are the potentials of that force evaluation.  Otherwise a separate tree walk over
+ * all particles gives them, with the run's relative opening criterion and the current |a| as |a_old|, i.e.
+ * the decisions the force walk takes.  (1 and 2 ranks take the same decisions, since the cells cut by a
+ * domain boundary carry the summed multipoles: E_pot agrees between them to rounding.) */
 static int potentials(struct sim *s, double *pot)
 {
   if (!s->prm.gravity_on) {
     memset(pot, 0, s->n * sizeof *pot);
+    return 0;
+  }
+  int synchronised = 1;
+  for (size_t i = 0; i < s->n && synchronised; i++)
+    synchronised = s->p[i].ti_begin == s->ti_current;
+  MPI_Allreduce(MPI_IN_PLACE, &synchronised, 1, MPI_INT, MPI_MIN, s->comm);
+  if (synchronised) {
+    for (size_t i = 0; i < s->n; i++)
+      pot[i] = s->p[i].pot;
     return 0;
   }
   struct part *copy = malloc((s->n ? s->n : 1) * sizeof *copy);
@@ -225,13 +239,8 @@ static int potentials(struct sim *s, double *pot)
     return -1;
   }
   memcpy(copy, s->p, s->n * sizeof *copy);
-  /* The relative opening criterion bounds force errors, not potential errors: with it the potential energy
-   * depended on the tree and LET layout (2e-4 between 1 and 2 ranks).  The diagnostic uses the geometric
-   * criterion theta_first (a_old = 0 in every group walk), as the first force does. */
-  for (size_t i = 0; i < s->n; i++) {
+  for (size_t i = 0; i < s->n; i++)
     all[i] = (int)i;
-    copy[i].a_old = 0.0;
-  }
   char err[256];
   const struct sim_timers timers = s->timers; /* the diagnostic stays out of the time split */
   int rc = domain_build_gravity_tree(s, copy, s->n, err, sizeof err);

@@ -48,13 +48,13 @@ h2gal_host_test(sod sod 900 --np 2 --l1-max 0.029)
 # measured +2.8 % (bound 5 %); 20^3 / 28^3 give +2.7 / +2.2 %.  ~80 s CPU.
 h2gal_host_test(sedov sedov 900 --cells 24 --neighbours 200)
 # Evrard: 20^3 lattice (4 224 particles), 64 neighbours, the largest size within the CI budget (~100 s CPU;
-# 9 328 particles cost 300 s).  E_tot conserved to 8e-4 (bound 1 %); curves within 0.1 G M^2/R of the 1D
+# 9 328 particles cost 300 s).  E_tot conserved to 1.2e-3 (bound 1 %); curves within 0.1 G M^2/R of the 1D
 # reference during the infall (t < 0.9) and 0.3 from the bounce on, where SPH at this N under-resolves the
 # central shock: measured 0.20-0.26 at N = 4 224, 0.15-0.20 at N = 9 328 (host/README.md).
 h2gal_host_test(evrard evrard 900 --cells 20 --neighbours 64 --curve-tol 0.1 --curve-tol-bounce 0.3)
 # eta_grav 0.005: with the default 0.025 the leapfrog drift reaches 5.7e-3 over 100 t_dyn (scales as dt^2)
 h2gal_host_test(equilibrium equilibrium 900 --n 4000 --softening 0.05 --eta 0.005)
-# measured: E_tot 9.5e-10, momentum 9.2e-10 M v_rms apart (1 and 2 ranks use the same key cube and the cells cut
+# measured: E_tot 5.2e-8 (t = 0) and 9.5e-10, momentum 9.2e-10 M v_rms apart (1 and 2 ranks use the same key cube and the cells cut
 # by the domain boundary carry the summed multipoles, so both take the same tree decisions)
 h2gal_host_test(ranks ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --etot-tol 1e-7
                 --p-tol 1e-7)
