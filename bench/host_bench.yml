@@ -30,6 +30,7 @@ Snapshots:
   delta_time: 0
 Statistics:
   file: "host_bench_stats.txt"
-  delta_time: 0.01
+  # every top step (time_end / 11): E_pot then comes from the force walk (hydro/README.md, Statistics file)
+  delta_time: 0.00929727272727273
 Restarts:
   enabled: false
