@@ -443,7 +443,8 @@ static void guess_h_cells(const struct tree *t, int nd, int from, const struct p
   for (int k = c->first; k < c->first + c->count; ++k) {
     const int i = t->index[k];
     if (g[i].h > 0.0) continue;
-    const double H = cbrt(3.0 * o->n_ngb * p[i].mass / (4.0 * KERNEL_PI * rho));
+    double H = cbrt(3.0 * o->n_ngb * p[i].mass / (4.0 * KERNEL_PI * rho));
+    if (!(H > 0.0) || !isfinite(H)) H = 0.1 * o->h_max; /* coincident particles: a cell of zero size */
     g[i].h = fmin(fmax(H, o->h_min), o->h_max);
   }
 }
