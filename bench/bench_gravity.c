@@ -18,6 +18,7 @@
 #include <omp.h>
 #endif
 
+#include "../tests/test_rand.h"
 #include "gravity.h"
 #include "tree.h"
 #include "units.h"
@@ -35,22 +36,13 @@ static double now_s(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double urand(uint64_t *s)
-{
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
 static struct part *hernquist(size_t n, double m_tot, double a, double r_max, uint64_t seed)
 {
   struct part *p = calloc(n, sizeof *p);
   const double m_trunc = r_max * r_max / ((r_max + a) * (r_max + a)); /* M(<r) = M r^2/(r+a)^2 */
   for (size_t i = 0; i < n; ++i) {
-    const double s = sqrt(m_trunc * urand(&seed)), r = a * s / (1 - s);
-    const double mu = 2 * urand(&seed) - 1, ph = 2 * M_PI * urand(&seed), st = sqrt(1 - mu * mu);
+    const double s = sqrt(m_trunc * test_rand(&seed)), r = a * s / (1 - s);
+    const double mu = 2 * test_rand(&seed) - 1, ph = 2 * M_PI * test_rand(&seed), st = sqrt(1 - mu * mu);
     p[i].x[0] = r * st * cos(ph);
     p[i].x[1] = r * st * sin(ph);
     p[i].x[2] = r * mu;
@@ -220,7 +212,7 @@ int main(int argc, char **argv)
   int *sub = malloc(n_sub * sizeof *sub);
   uint64_t seed = 17;
   for (size_t k = 0; k < n_sub; ++k)
-    sub[k] = (int)(urand(&seed) * (double)n);
+    sub[k] = (int)(test_rand(&seed) * (double)n);
   double(*a_tree)[3] = malloc(n_sub * sizeof *a_tree);
   for (size_t k = 0; k < n_sub; ++k)
     memcpy(a_tree[k], p[sub[k]].a_grav, sizeof a_tree[k]);

@@ -45,8 +45,9 @@ void sph_density(const struct tree *t, struct part *p, struct gas *g, const int 
 
 /** First smoothing lengths for gas without one (g[i].h <= 0, e.g. ICs without SmoothingLength): from the
  *  octree over p[0..n), g[0..n), each particle gets H^3 = 3 N_ngb m / (4 pi rho) with rho = M / l^3 of the
- *  smallest cell holding >= N_ngb particles, clamped to [h_min, h_max].  The cubic cell volume under-
- *  estimates rho (so over-estimates H), which the density iteration corrects without new neighbour searches.
+ *  smallest cell holding >= N_ngb particles, clamped to [h_min, h_max].  In uniform gas this is within 5 %
+ *  of the converged H (tests/hydro/test_sph_guess.c); where a cell's mass sits away from the particle it errs
+ *  either way (up to 2.4x small on the host benchmark's first step), which the density iteration corrects.
  *  Returns 0, or -1 on allocation failure. */
 int sph_guess_h(const struct part *p, struct gas *g, size_t n, const struct sph_opts *o);
 

@@ -20,6 +20,7 @@
 #include <omp.h>
 #endif
 
+#include "../test_rand.h"
 #include "gravity.h"
 #include "tree.h"
 
@@ -38,19 +39,9 @@ static int failures = 0;
     }                                                                                                        \
   } while (0)
 
-/* splitmix64 */
-static double urand(uint64_t *s)
-{
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
 static void random_direction(uint64_t *s, double r, double x[3])
 {
-  const double mu = 2 * urand(s) - 1, ph = 2 * M_PI * urand(s), st = sqrt(1 - mu * mu);
+  const double mu = 2 * test_rand(s) - 1, ph = 2 * M_PI * test_rand(s), st = sqrt(1 - mu * mu);
   x[0] = r * st * cos(ph);
   x[1] = r * st * sin(ph);
   x[2] = r * mu;
@@ -62,7 +53,7 @@ static struct part *hernquist(size_t n, double r_max, double eps, uint64_t seed)
   struct part *p = calloc(n, sizeof *p);
   const double m_trunc = r_max * r_max / ((r_max + 1) * (r_max + 1));
   for (size_t i = 0; i < n; ++i) {
-    const double s = sqrt(m_trunc * urand(&seed));
+    const double s = sqrt(m_trunc * test_rand(&seed));
     random_direction(&seed, s / (1 - s), p[i].x);
     p[i].mass = m_trunc / (double)n;
     p[i].eps = eps;
@@ -179,10 +170,10 @@ static void test_multipole(void)
   double M = 0, com[3] = {0, 0, 0};
   for (int i = 0; i < NC; ++i) {
     /* lumpy cluster inside [0,1]x[0,0.5]x[0,0.3] */
-    c[i].x[0] = urand(&s) * urand(&s);
-    c[i].x[1] = 0.5 * urand(&s);
-    c[i].x[2] = 0.3 * urand(&s) * urand(&s);
-    c[i].mass = 0.5 + urand(&s);
+    c[i].x[0] = test_rand(&s) * test_rand(&s);
+    c[i].x[1] = 0.5 * test_rand(&s);
+    c[i].x[2] = 0.3 * test_rand(&s) * test_rand(&s);
+    c[i].mass = 0.5 + test_rand(&s);
     c[i].eps = 0.01;
     M += c[i].mass;
     for (int d = 0; d < 3; ++d)
@@ -283,14 +274,14 @@ static void test_ngb(void)
   for (int i = 0; i < N; ++i) {
     if (i < N / 2) {
       for (int d = 0; d < 3; ++d)
-        p[i].x[d] = urand(&s);
+        p[i].x[d] = test_rand(&s);
     } else { /* clump straddling the periodic corner */
       for (int d = 0; d < 3; ++d)
-        p[i].x[d] = fmod(1.0 + 0.08 * (urand(&s) - 0.5) * 2, 1.0);
+        p[i].x[d] = fmod(1.0 + 0.08 * (test_rand(&s) - 0.5) * 2, 1.0);
     }
     p[i].mass = 1;
     p[i].eps = 0.01;
-    g[i].h = 0.01 + 0.09 * pow(urand(&s), 3);
+    g[i].h = 0.01 + 0.09 * pow(test_rand(&s), 3);
   }
   int *idx = malloc(CAP * sizeof *idx), *ref = malloc(CAP * sizeof *ref);
   double(*dx)[3] = malloc(CAP * sizeof *dx);
@@ -300,12 +291,12 @@ static void test_ngb(void)
     CHECK(tree_build(&t, p, g, N, box, 8) == 0, "tree_build failed");
     long mismatches = 0, total = 0, dx_bad = 0;
     for (int q = 0; q < NQ; ++q) {
-      const int i = (int)(urand(&s) * N);
+      const int i = (int)(test_rand(&s) * N);
       double x[3] = {p[i].x[0], p[i].x[1], p[i].x[2]};
       if (q % 3 == 0) /* also points that are not particles */
         for (int d = 0; d < 3; ++d)
-          x[d] = urand(&s);
-      const double r = 0.02 + 0.1 * urand(&s);
+          x[d] = test_rand(&s);
+      const double r = 0.02 + 0.1 * test_rand(&s);
       for (int sym = 0; sym < 2; ++sym) {
         size_t nf = sym ? tree_ngb_sym(&t, x, r, idx, dx, CAP) : tree_ngb_ball(&t, x, r, idx, dx, CAP);
         size_t nr = 0;

@@ -10,17 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../test_rand.h"
 #include "sph.h"
 #include "tree.h"
-
-static double urand(uint64_t *s)
-{
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
 
 static double sep(double d, double L)
 {
@@ -47,10 +39,10 @@ static int check_case(const char *name, const double L[3], size_t n, uint64_t se
   const double ext[3] = {L[0] > 0 ? L[0] : 1.0, L[1] > 0 ? L[1] : 1.0, L[2] > 0 ? L[2] : 1.0};
   for (size_t i = 0; i < n; i++) {
     for (int d = 0; d < 3; d++) /* clustered towards the origin corner for a range of densities */
-      p[i].x[d] = ext[d] * pow(urand(&seed), 1.5);
+      p[i].x[d] = ext[d] * pow(test_rand(&seed), 1.5);
     p[i].mass = 1.0;
-    g[i].h = 0.03 + 0.27 * urand(&seed) * urand(&seed);
-    p[i].time_bin = (int)(10 * urand(&seed));
+    g[i].h = 0.03 + 0.27 * test_rand(&seed) * test_rand(&seed);
+    p[i].time_bin = (int)(10 * test_rand(&seed));
   }
   struct tree t = {0};
   if (tree_rebuild(&t, p, g, n, L[0] > 0 ? L : NULL, 8)) return 1;
@@ -80,7 +72,7 @@ static int check_case(const char *name, const double L[3], size_t n, uint64_t se
       if (tree_ngb_group_leaves(&t, lo, hi, r_group, sym, NULL, 0, &ls)) return 1;
       for (int k = nd->first; k < nd->first + nd->count && !bad; k++) {
         const int i = t.index[k];
-        const double r = sym ? g[i].h : 1.2 * g[i].h * (0.5 + 0.5 * urand(&seed)); /* any r <= r_group */
+        const double r = sym ? g[i].h : 1.2 * g[i].h * (0.5 + 0.5 * test_rand(&seed)); /* any r <= r_group */
         const size_t m = tree_ngb_filter(&t, &ls, p[i].x, sym ? g[i].h : r, sym, pos, dx, dy, dz, r2);
         const size_t m1 =
             sym ? tree_ngb_sym(&t, p[i].x, g[i].h, idx, NULL, n) : tree_ngb_ball(&t, p[i].x, r, idx, NULL, n);

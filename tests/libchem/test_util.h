@@ -22,15 +22,7 @@ static int test_failures = 0;
     }                                                                                                        \
   } while (0)
 
-/* splitmix64: deterministic test random numbers */
-static inline double test_rand(uint64_t *s)
-{
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+#include "../test_rand.h" /* test_rand: splitmix64 */
 
 static inline double test_log_uniform(uint64_t *s, double lo, double hi)
 {
