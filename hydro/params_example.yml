@@ -112,3 +112,5 @@ Restarts:
 Domain:
   # [-] redecompose when (max - mean) / mean of the ranks' work exceeds this (number in [0, 10])
   rebalance_fraction: 0.1
+  # [-] balance the modelled work (reproducible bit for bit) or the measured compute time (hydro/README) (string: work|time)
+  balance: "work"

@@ -181,18 +181,42 @@ static int cmp_keyed(const void *a, const void *b)
   return x->key < y->key ? -1 : (x->key > y->key);
 }
 
+/* Factor on the modelled work p.work + 1 of this rank's particles.  Domain:balance time: the compute time
+ * (tree, gravity, density, force) this rank spent since the last check per unit of its modelled work, so that
+ * the weights are measured seconds (as SWIFT repartitions by measured costs) and a slower core or a cost the
+ * model misses moves work away; 1 for balance work, and on every rank when some rank has no measurement
+ * (the first call).  Collective. */
+static double work_scale(struct sim *s)
+{
+  if (strcmp(s->prm.domain_balance, "time") != 0) return 1.0;
+  const struct sim_timers *T = &s->timers;
+  const double compute = T->tree + T->gravity + T->density + T->force;
+  double w = 0.0;
+  for (size_t i = 0; i < s->n; i++)
+    w += s->p[i].work + 1.0;
+  int measured = compute > s->domain_compute_mark && w > 0.0;
+  MPI_Allreduce(MPI_IN_PLACE, &measured, 1, MPI_INT, MPI_MIN, s->comm);
+  const double scale = measured ? (compute - s->domain_compute_mark) / w : 1.0;
+  s->domain_compute_mark = compute;
+  return scale;
+}
+
 int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
 {
   const int R = s->n_ranks;
+  const double scale = R > 1 ? work_scale(s) : 1.0;
   if (!force && R > 1) {
     double w[2] = {0.0, 0.0};
     for (size_t i = 0; i < s->n; i++)
-      w[0] += s->p[i].work + 1.0;
+      w[0] += (s->p[i].work + 1.0) * scale;
     w[1] = w[0];
     MPI_Allreduce(MPI_IN_PLACE, w, 1, MPI_DOUBLE, MPI_MAX, s->comm);
     MPI_Allreduce(MPI_IN_PLACE, w + 1, 1, MPI_DOUBLE, MPI_SUM, s->comm);
     s->work_imbalance = w[0] / (w[1] / R) - 1.0;
     if (s->work_imbalance < s->prm.domain_rebalance_fraction) return 0;
+    if (s->rank == 0 && s->verbose)
+      printf("h2gal: domain: rebalanced at step %lld (%s imbalance %.1f %%)\n", s->step,
+             s->prm.domain_balance, 100.0 * s->work_imbalance);
   }
   /* global bounding cube */
   double bb[6];
@@ -212,7 +236,7 @@ int domain_decompose(struct sim *s, int force, char *err, size_t errlen)
   for (size_t i = 0; i < s->n; i++) {
     key[i] = morton_key(s->p[i].x, bb, side);
     kw[i].key = key[i];
-    kw[i].work = s->p[i].work + 1.0;
+    kw[i].work = (s->p[i].work + 1.0) * scale;
     work_local += kw[i].work;
   }
   qsort(kw, s->n, sizeof *kw, cmp_keyed);

@@ -108,6 +108,8 @@ static const struct ys_entry param_schema[] = {
     /* Domain */
     YS_DBL(R, "Domain", "rebalance_fraction", domain_rebalance_fraction, 0, 0.1, 0, 10, "-",
            "redecompose when (max - mean) / mean of the ranks' work exceeds this"),
+    YS_STR(R, "Domain", "balance", domain_balance, 0, "work", "work|time", "-",
+           "balance the modelled work (reproducible bit for bit) or the measured compute time (hydro/README)"),
 };
 
 #define N_PARAMS (sizeof param_schema / sizeof param_schema[0])

@@ -66,6 +66,7 @@ struct run_params {
   int restart_stop_after_steps; /**< checkpoint and stop after this many steps (0 = never) */
   /* Domain */
   double domain_rebalance_fraction; /**< redecompose when work imbalance exceeds this (e.g. 0.1) */
+  char domain_balance[16];          /**< "work" (modelled, reproducible) | "time" (measured compute time) */
 };
 
 /** Loads and validates `path` into *out (defaults filled).  Returns 0, or -1 with a message in err

@@ -78,6 +78,7 @@ struct sim {
   struct sim_timers timers;
   double wall_start, wall_last_restart;
   double work_imbalance;
+  double domain_compute_mark; /**< compute time [s] at the last balance check (Domain:balance time) */
   FILE *stats;
   int verbose;
 };

@@ -11,6 +11,7 @@
 #                                 before the bounce, 0.3 G M^2/R from it on)
 #   hydro_host_equilibrium        Plummer sphere over 100 t_dyn: |dE/E| < 1e-3, Lagrangian radii
 #   hydro_host_ranks              1 vs 2 ranks: first densities to 1e-6, conserved quantities after some steps
+#   hydro_host_ranks_time         the same with Domain:balance time (decomposition by measured times)
 #   hydro_host_restart_np<N>      stop_after_steps + --restart == uninterrupted run, byte for byte
 #   hydro_host_sigterm_np<N>      SIGTERM + --restart == uninterrupted run, byte for byte
 #   hydro_host_bad_input          unknown key, truncated / incomplete / non-HDF5 ICs refused with a message
@@ -58,6 +59,11 @@ h2gal_host_test(equilibrium equilibrium 900 --n 4000 --softening 0.05 --eta 0.00
 # by the domain boundary carry the summed multipoles, so both take the same tree decisions)
 h2gal_host_test(ranks ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --etot-tol 1e-7
                 --p-tol 1e-7)
+# Domain:balance time, rebalanced at each of the 3 coarse steps: the decomposition follows the
+# measured times, so 1 and 2 ranks agree to rounding growth only; measured E_tot 2.4e-8, momentum 5.0e-8
+h2gal_host_test(ranks_time ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --t-end 0.021
+                --set Domain:balance=time --set Domain:rebalance_fraction=0 --etot-tol 1e-6 --p-tol 1e-6
+                --min-rebalances 2)
 foreach(np 1 2)
   h2gal_host_test(restart_np${np} restart 600 --np ${np})
   h2gal_host_test(sigterm_np${np} sigterm 600 --np ${np})

@@ -317,6 +317,9 @@ def case_ranks(a, host):
         check(abs(r1["time"] - r2["time"]) < 1e-12, f"same output time {r1['time']:g}")
         check(de_tot < a.etot_tol, f"t = {t:.4g}: E_tot differs by {de_tot:.2e} (bound {a.etot_tol:g})")
         check(dp < a.p_tol, f"t = {t:.4g}: momentum differs by {dp:.2e} M v_rms (bound {a.p_tol:g})")
+    if a.min_rebalances > 0:  # the decomposition changed during the 2-rank run (Domain:balance time)
+        n_re = (w / "np2" / "h2gal.out").read_text().count("h2gal: domain: rebalanced")
+        check(n_re >= a.min_rebalances, f"2 ranks: {n_re} rebalancing(s) of the domains (at least {a.min_rebalances})")
 
 
 def restart_ics(w):
@@ -467,6 +470,8 @@ def main():
     ap.add_argument("--t-end", type=float, default=0.002, help="ranks: run length")
     ap.add_argument("--etot-tol", type=float, default=1e-3, help="ranks: bound on the E_tot difference")
     ap.add_argument("--p-tol", type=float, default=1e-4, help="ranks: bound on the momentum difference")
+    ap.add_argument("--min-rebalances", type=int, default=0,
+                    help="ranks: domain rebalancings the 2-rank run must report")
     ap.add_argument("--steps", type=int, default=20, help="restart: steps before the stop")
     ap.add_argument("--lines", type=int, default=5, help="sigterm: statistics lines before the signal")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION:KEY=VALUE",
