@@ -2,7 +2,7 @@
 # Host benchmark (issue 3): the disc galaxy of bench/data/host_bench_ic.hdf5 with bench/host_bench.yml, on
 # 1 rank and on 2 ranks (OMP_NUM_THREADS=1 each), H2GAL_BENCH_PAIRS times alternately (default 1).  Prints wall
 # time, steps, particle updates (sum of the active particles over the steps), updates per second per core, the
-# 2-rank speed-up of each pair and their median, and h2gal's time split.
+# 2-rank speed-up of each pair and their median, and h2gal's time split and load imbalance.
 #
 # usage: run_host_bench.sh H2GAL IC_FILE PARAM_FILE WORK_DIR [MPIEXEC]
 # (the target bench_host of bench/host.cmake runs it; MPIEXEC defaults to mpirun)
@@ -37,7 +37,7 @@ report() {
     steps = $3; updates = $5; wall = $9;
     printf "%s: wall %.1f s, %d steps, %d particle updates, %.4g updates/s per core (%d core(s))\n",
            name, wall, steps, updates, updates / wall / ranks, ranks }'
-  grep "time split" "$2" | sed "s/^h2gal: /    /"
+  grep -E "time split|load imbalance" "$2" | sed "s/^h2gal: /    /"
   return 0
 }
 

@@ -18,6 +18,9 @@
 /** Depth of the time line: one coarse step (dt_max) = 2^TIMELINE_DEPTH ticks; bin b is 2^b ticks. */
 #define TIMELINE_DEPTH 40
 
+/** Steps between two reductions of the load-imbalance meter. */
+#define SIM_IMB_CHUNK 1024
+
 /** Wall-clock time per phase [s] (cumulative). */
 struct sim_timers {
   double tree, gravity, density, force, kick, comm, domain, io, total;
@@ -78,6 +81,11 @@ struct sim {
   struct sim_timers timers;
   double wall_start, wall_last_restart;
   double work_imbalance;
+  /* load-imbalance meter (sim_run.c): compute time of each step since the last flush */
+  double imb_step[SIM_IMB_CHUNK];
+  int imb_n;
+  double imb_mark;            /**< compute time [s] at the end of the last step */
+  double imb_lost, imb_sum;   /**< sums over steps of (max - mean) and of the mean compute time [s] */
   double domain_compute_mark; /**< compute time [s] at the last balance check (Domain:balance time) */
   FILE *stats;
   int verbose;

@@ -102,6 +102,37 @@ static int checkpoint(struct sim *s, char *err, size_t errlen)
   return rc;
 }
 
+/* Load-imbalance meter.  Every step records its compute time (tree, gravity, density, force) on this rank;
+ * every SIM_IMB_CHUNK steps and at the end the ranks' per-step maxima and sums give how long the slowest rank
+ * of each step kept the mean one waiting, summed over steps.  Collective at the same steps on every rank. */
+static double compute_time(const struct sim *s)
+{
+  return s->timers.tree + s->timers.gravity + s->timers.density + s->timers.force;
+}
+
+static void imbalance_flush(struct sim *s)
+{
+  const int n = s->imb_n;
+  if (s->n_ranks == 1 || n == 0) return;
+  double sum[SIM_IMB_CHUNK], max[SIM_IMB_CHUNK];
+  MPI_Allreduce(s->imb_step, sum, n, MPI_DOUBLE, MPI_SUM, s->comm);
+  MPI_Allreduce(s->imb_step, max, n, MPI_DOUBLE, MPI_MAX, s->comm);
+  for (int k = 0; k < n; k++) {
+    s->imb_lost += max[k] - sum[k] / s->n_ranks;
+    s->imb_sum += sum[k] / s->n_ranks;
+  }
+  s->imb_n = 0;
+}
+
+static void imbalance_record(struct sim *s)
+{
+  if (s->n_ranks == 1) return;
+  const double c = compute_time(s);
+  s->imb_step[s->imb_n++] = c - s->imb_mark;
+  s->imb_mark = c;
+  if (s->imb_n == SIM_IMB_CHUNK) imbalance_flush(s);
+}
+
 /* Every rank's time split, printed by rank 0 (collective). */
 static void print_timers(const struct sim *s)
 {
@@ -122,12 +153,17 @@ static void print_timers(const struct sim *s)
            "comm %.2f  domain %.2f  io %.2f s\n",
            r, t->tree, t->gravity, t->density, t->force, t->kick, t->comm, t->domain, t->io);
   }
+  if (s->n_ranks > 1 && s->imb_sum > 0.0)
+    printf("h2gal: load imbalance: the slowest rank of each step computed %.2f s longer than the mean one, "
+           "summed over the steps (%.1f %% of the mean compute time %.2f s)\n",
+           s->imb_lost, 100.0 * s->imb_lost / s->imb_sum, s->imb_sum);
   free(all);
 }
 
 int sim_run(struct sim *s, char *err, size_t errlen)
 {
   s->step_at_start = s->step;
+  s->imb_mark = compute_time(s); /* the meter counts the steps, not the first forces */
   signal(SIGTERM, on_signal);
   signal(SIGUSR1, on_signal);
   if (s->step == 0 && s->prm.stats_delta_time > 0.0 && s->ti_current < s->ti_next_stats)
@@ -169,6 +205,7 @@ int sim_run(struct sim *s, char *err, size_t errlen)
       return 1;
     }
     if (sim_step(s, err, errlen)) return -1;
+    imbalance_record(s);
     if (outputs(s, err, errlen)) return -1;
     if ((s->ti_current & (((ti_t)1 << TIMELINE_DEPTH) - 1)) == 0) {
       progress_line(s);
@@ -178,6 +215,7 @@ int sim_run(struct sim *s, char *err, size_t errlen)
     }
   }
   if (s->prm.restart_on && checkpoint(s, err, errlen)) return -1;
+  imbalance_flush(s);
   print_timers(s);
   return 0;
 }
