@@ -61,21 +61,28 @@ static int sph_set_local(struct sim *s)
   return 0;
 }
 
-/* Distance from x to the box [lo, hi] (nearest periodic image when the box sides L[k] > 0). */
-static double box_distance(const double x[3], const double lo[3], const double hi[3], const double L[3])
+/* Squared distance from x to the box [lo, hi] (nearest periodic image when the box sides L[k] > 0). */
+static double box_distance2(const double x[3], const double lo[3], const double hi[3], const double L[3])
 {
   double d2 = 0.0;
   for (int k = 0; k < 3; k++) {
-    double best = HUGE_VAL;
-    const int n_img = L[k] > 0.0 ? 1 : 0;
-    for (int m = -n_img; m <= n_img; m++) {
-      const double xi = x[k] + m * L[k];
-      const double e = xi < lo[k] ? lo[k] - xi : (xi > hi[k] ? xi - hi[k] : 0.0);
-      if (e < best) best = e;
-    }
+    double best = x[k] < lo[k] ? lo[k] - x[k] : (x[k] > hi[k] ? x[k] - hi[k] : 0.0);
+    if (L[k] > 0.0)
+      for (int m = -1; m <= 1; m += 2) {
+        const double xi = x[k] + m * L[k];
+        const double e = xi < lo[k] ? lo[k] - xi : (xi > hi[k] ? xi - hi[k] : 0.0);
+        if (e < best) best = e;
+      }
     d2 += best * best;
   }
-  return sqrt(d2);
+  return d2;
+}
+
+/* Is x at least margin max(H_box, h) from the box rec = {lo[3], hi[3], H_box}? */
+static int box_far(const double x[3], const double *rec, double margin, double h, const double L[3])
+{
+  const double reach = margin * fmax(rec[6], h);
+  return box_distance2(x, rec, rec + 3, L) >= reach * reach;
 }
 
 /* Exchange of fixed-size records given per-destination counts: one message to every other rank (empty ones
@@ -741,15 +748,15 @@ int domain_ghosts_exchange(struct sim *s, double margin, const int *act, size_t 
       for (size_t j = 0; j < s->n_gas; j++) {
         /* j is needed where some active gas i of rank r has |x_i - x_j| < margin max(H_i, H_j) */
         const double h_j = s->g[j].h;
-        if (box_distance(s->p[j].x, all, all + 3, s->prm.box_size) >= margin * fmax(all[6], h_j)) continue;
+        if (box_far(s->p[j].x, all, margin, h_j, s->prm.box_size)) continue;
         int need = 0;
         for (int u = 0; u < n_sup && !need; u++) {
           const double *su = sup + GHOST_BOX_LEN * u;
-          if (box_distance(s->p[j].x, su, su + 3, s->prm.box_size) >= margin * fmax(su[6], h_j)) continue;
+          if (box_far(s->p[j].x, su, margin, h_j, s->prm.box_size)) continue;
           const int q_end = (u + 1) * GHOST_SUPER < nb ? (u + 1) * GHOST_SUPER : nb;
           for (int q = u * GHOST_SUPER; q < q_end && !need; q++) {
             const double *bq = b + GHOST_BOX_LEN * q;
-            need = box_distance(s->p[j].x, bq, bq + 3, s->prm.box_size) < margin * fmax(bq[6], h_j);
+            need = !box_far(s->p[j].x, bq, margin, h_j, s->prm.box_size);
           }
         }
         if (!need) continue;
