@@ -196,8 +196,7 @@ static int cmp_keyed(const void *a, const void *b)
 static double work_scale(struct sim *s)
 {
   if (strcmp(s->prm.domain_balance, "time") != 0) return 1.0;
-  const struct sim_timers *T = &s->timers;
-  const double compute = T->tree + T->gravity + T->density + T->force;
+  const double compute = sim_compute_time(s);
   double w = 0.0;
   for (size_t i = 0; i < s->n; i++)
     w += s->p[i].work + 1.0;

@@ -103,6 +103,13 @@ int sim_run(struct sim *s, char *err, size_t errlen);
 
 void sim_free(struct sim *s);
 
+/** This rank's compute time so far [s]: tree, gravity, density and force (no waits, exchanges or I/O); the
+ *  load-imbalance meter (sim_run.c) and Domain:balance time (domain.c) measure with it. */
+static inline double sim_compute_time(const struct sim *s)
+{
+  return s->timers.tree + s->timers.gravity + s->timers.density + s->timers.force;
+}
+
 /** Code time of tick ti. */
 static inline double sim_time(const struct sim *s, ti_t ti)
 {

@@ -105,11 +105,6 @@ static int checkpoint(struct sim *s, char *err, size_t errlen)
 /* Load-imbalance meter.  Every step records its compute time (tree, gravity, density, force) on this rank;
  * every SIM_IMB_CHUNK steps and at the end the ranks' per-step maxima and sums give how long the slowest rank
  * of each step kept the mean one waiting, summed over steps.  Collective at the same steps on every rank. */
-static double compute_time(const struct sim *s)
-{
-  return s->timers.tree + s->timers.gravity + s->timers.density + s->timers.force;
-}
-
 static void imbalance_flush(struct sim *s)
 {
   const int n = s->imb_n;
@@ -127,7 +122,7 @@ static void imbalance_flush(struct sim *s)
 static void imbalance_record(struct sim *s)
 {
   if (s->n_ranks == 1) return;
-  const double c = compute_time(s);
+  const double c = sim_compute_time(s);
   s->imb_step[s->imb_n++] = c - s->imb_mark;
   s->imb_mark = c;
   if (s->imb_n == SIM_IMB_CHUNK) imbalance_flush(s);
@@ -163,7 +158,7 @@ static void print_timers(const struct sim *s)
 int sim_run(struct sim *s, char *err, size_t errlen)
 {
   s->step_at_start = s->step;
-  s->imb_mark = compute_time(s); /* the meter counts the steps, not the first forces */
+  s->imb_mark = sim_compute_time(s); /* the meter counts the steps, not the first forces */
   signal(SIGTERM, on_signal);
   signal(SIGUSR1, on_signal);
   if (s->step == 0 && s->prm.stats_delta_time > 0.0 && s->ti_current < s->ti_next_stats)
