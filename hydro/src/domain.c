@@ -559,21 +559,23 @@ static int active_boxes(const struct sim *s, const int *act, size_t n_act, doubl
   for (int d = 0; d < 3; d++)
     side = fmax(side, hi[d] - lo[d]);
   side = side * (1.0 + 1e-9) + 1e-30;
-  struct keyed *kw = malloc(n_act * sizeof *kw);
+  uint64_t *key = malloc(2 * n_act * sizeof *key);
+  int *idx = malloc(2 * n_act * sizeof *idx);
   size_t per_box = BOX_MEMBERS;
   if (n_act > per_box * BOXES_MAX) per_box = (n_act + BOXES_MAX - 1) / BOXES_MAX;
   const size_t n_box = (n_act + per_box - 1) / per_box;
   double *box = malloc(n_box * GHOST_BOX_LEN * sizeof *box);
-  if (!kw || !box) {
-    free(kw);
+  if (!key || !idx || !box) {
+    free(key);
+    free(idx);
     free(box);
     return -1;
   }
   for (size_t k = 0; k < n_act; k++) {
-    kw[k].key = morton_key(s->p[act[k]].x, lo, side);
-    kw[k].work = (double)act[k]; /* the index rides along */
+    key[k] = morton_key(s->p[act[k]].x, lo, side);
+    idx[k] = act[k];
   }
-  qsort(kw, n_act, sizeof *kw, cmp_keyed);
+  tree_radix_sort(key, idx, key + n_act, idx + n_act, n_act);
   for (size_t b = 0; b < n_box; b++) {
     double *bx = box + GHOST_BOX_LEN * b;
     for (int d = 0; d < 3; d++) {
@@ -582,7 +584,7 @@ static int active_boxes(const struct sim *s, const int *act, size_t n_act, doubl
     }
     bx[6] = 0.0;
     for (size_t k = b * per_box; k < n_act && k < (b + 1) * per_box; k++) {
-      const int i = (int)kw[k].work;
+      const int i = idx[k];
       for (int d = 0; d < 3; d++) {
         bx[d] = fmin(bx[d], s->p[i].x[d]);
         bx[3 + d] = fmax(bx[3 + d], s->p[i].x[d]);
@@ -590,7 +592,8 @@ static int active_boxes(const struct sim *s, const int *act, size_t n_act, doubl
       bx[6] = fmax(bx[6], s->g[i].h);
     }
   }
-  free(kw);
+  free(key);
+  free(idx);
   *out = box;
   return (int)n_box;
 }
@@ -622,11 +625,68 @@ static int gather_boxes(const struct sim *s, const double *mine, int n_mine, int
   return 0;
 }
 
-/* One gas particle as a ghost record. */
+/* One gas particle as a ghost: only what the other rank's tree, density, force and limiter passes read of
+ * a neighbour (152 bytes instead of the 392 of struct part + struct gas). */
 struct ghost_record {
-  struct part p;
-  struct gas g;
+  double x[3], v_pred[3], mass, eps, h, rho, pressure, c_sound, f_gradh, div_v, alpha_visc, balsara,
+      alpha_cond, entropy_pred;
+  int owner_rank, owner_index, time_bin;
 };
+
+static void ghost_pack(const struct sim *s, int i, struct ghost_record *r)
+{
+  const struct part *p = &s->p[i];
+  const struct gas *g = &s->g[i];
+  memset(r, 0, sizeof *r);
+  for (int d = 0; d < 3; d++) {
+    r->x[d] = p->x[d];
+    r->v_pred[d] = g->v_pred[d];
+  }
+  r->mass = p->mass;
+  r->eps = p->eps;
+  r->h = g->h;
+  r->rho = g->rho;
+  r->pressure = g->pressure;
+  r->c_sound = g->c_sound;
+  r->f_gradh = g->f_gradh;
+  r->div_v = g->div_v;
+  r->alpha_visc = g->alpha_visc;
+  r->balsara = g->balsara;
+  r->alpha_cond = g->alpha_cond;
+  r->entropy_pred = g->entropy_pred;
+  r->owner_rank = s->rank;
+  r->owner_index = i;
+  r->time_bin = p->time_bin;
+}
+
+/* The ghost in slot j of the SPH set (the fields a ghost does not carry are zero). */
+static void ghost_unpack(struct sim *s, size_t j, const struct ghost_record *r)
+{
+  struct part *p = &s->sp[j];
+  struct gas *g = &s->sg[j];
+  memset(p, 0, sizeof *p);
+  memset(g, 0, sizeof *g);
+  for (int d = 0; d < 3; d++) {
+    p->x[d] = r->x[d];
+    g->v_pred[d] = r->v_pred[d];
+  }
+  p->mass = r->mass;
+  p->eps = r->eps;
+  p->type = PT_GAS;
+  p->time_bin = r->time_bin;
+  p->owner_rank = r->owner_rank;
+  p->owner_index = r->owner_index;
+  g->h = r->h;
+  g->rho = r->rho;
+  g->pressure = r->pressure;
+  g->c_sound = r->c_sound;
+  g->f_gradh = r->f_gradh;
+  g->div_v = r->div_v;
+  g->alpha_visc = r->alpha_visc;
+  g->balsara = r->balsara;
+  g->alpha_cond = r->alpha_cond;
+  g->entropy_pred = r->entropy_pred;
+}
 
 /* Sends the gas listed in ghost_send_index to each rank and appends the received copies to the SPH set
  * (after the local gas). */
@@ -642,13 +702,8 @@ static int ship_ghosts(struct sim *s, char *err, size_t errlen)
     snprintf(err, errlen, "ghost exchange: out of memory");
     return -1;
   }
-  for (int k = 0; k < n_send; k++) {
-    const int i = s->ghost_send_index[k];
-    buf[k].p = s->p[i];
-    buf[k].p.owner_rank = s->rank;
-    buf[k].p.owner_index = i;
-    buf[k].g = s->g[i];
-  }
+  for (int k = 0; k < n_send; k++)
+    ghost_pack(s, s->ghost_send_index[k], &buf[k]);
   for (int r = 0; r < R; r++)
     cnt[r] = s->ghost_send_offset[r + 1] - s->ghost_send_offset[r];
   size_t n_recv = 0;
@@ -661,10 +716,8 @@ static int ship_ghosts(struct sim *s, char *err, size_t errlen)
     snprintf(err, errlen, "ghost exchange: out of memory (%zu ghosts)", n_recv);
     rc = -1;
   } else {
-    for (size_t k = 0; k < n_recv; k++) {
-      s->sp[s->n_gas + k] = rec[k].p;
-      s->sg[s->n_gas + k] = rec[k].g;
-    }
+    for (size_t k = 0; k < n_recv; k++)
+      ghost_unpack(s, s->n_gas + k, &rec[k]);
     s->n_sph = s->n_gas + n_recv;
   }
   free(rec);
@@ -783,8 +836,7 @@ int domain_ghosts_exchange(struct sim *s, double margin, const int *act, size_t 
 /* Record of an update of one ghost: its position in the receiver's ghost range of the sender. */
 struct ghost_update {
   int slot, time_bin;
-  struct part p;
-  struct gas g;
+  struct ghost_record r;
 };
 
 /* Re-sends the ghosts whose owner particle is active now: with its new density (ti_end == ti_current,
@@ -815,12 +867,7 @@ static int update_active_ghosts(struct sim *s, int bins_only, char *err, size_t 
       struct ghost_update u;
       u.slot = k - s->ghost_send_offset[r];
       u.time_bin = s->p[i].time_bin;
-      if (!bins_only) {
-        u.p = s->p[i];
-        u.p.owner_rank = s->rank;
-        u.p.owner_index = i;
-        u.g = s->g[i];
-      }
+      if (!bins_only) ghost_pack(s, i, &u.r);
       memcpy(buf + m * rec, &u, rec);
       m++;
       cnt[r]++;
@@ -844,8 +891,7 @@ static int update_active_ghosts(struct sim *s, int bins_only, char *err, size_t 
       if (bins_only) {
         s->sp[j].time_bin = u.time_bin;
       } else {
-        s->sp[j] = u.p;
-        s->sg[j] = u.g;
+        ghost_unpack(s, j, &u.r);
       }
     }
   free(recv);

@@ -45,10 +45,9 @@ uint64_t tree_morton_spread3(uint64_t v)
   return v;
 }
 
-/* LSD radix sort of (key, idx) by key, 8 bits per pass; passes where every key has the same digit are
-   skipped.  tmp_key/tmp_idx are scratch of length n.  Result ends in key/idx. */
-static void radix_sort(uint64_t *key, int *idx, uint64_t *tmp_key, int *tmp_idx, size_t n)
+void tree_radix_sort(uint64_t *key, int *idx, uint64_t *tmp_key, int *tmp_idx, size_t n)
 {
+  if (n == 0) return;
   uint64_t *src_k = key, *dst_k = tmp_key;
   int *src_i = idx, *dst_i = tmp_idx;
   for (int shift = 0; shift < 64; shift += 8) {
@@ -325,7 +324,7 @@ static int build_sorted(struct tree *t, int leaf_size, int bbox_geometry)
     key[k] = tree_morton_spread3(ic[0]) << 2 | tree_morton_spread3(ic[1]) << 1 | tree_morton_spread3(ic[2]);
     t->index[k] = (int)k;
   }
-  radix_sort(key, t->index, key + n, tmp_idx, n);
+  tree_radix_sort(key, t->index, key + n, tmp_idx, n);
 
   /* permute the copies into Morton order (index[] still maps to input positions here) */
   double(*xs)[3] = (double(*)[3])tmp;

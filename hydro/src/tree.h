@@ -104,6 +104,10 @@ void tree_free(struct tree *t);
  *  domain decomposition, so that both order particles along the same curve). */
 uint64_t tree_morton_spread3(uint64_t v);
 
+/** LSD radix sort of (key, idx) by key, 8 bits per pass (passes in which every key has the same digit are
+ *  skipped); stable, so equal keys keep their input order.  tmp_key/tmp_idx: scratch of length n. */
+void tree_radix_sort(uint64_t *key, int *idx, uint64_t *tmp_key, int *tmp_idx, size_t n);
+
 /** As tree_build, but t must hold a tree (or be zero-initialised): its buffers are reused, so repeated
  *  builds (every step) avoid fresh allocations and page faults. */
 int tree_rebuild(struct tree *t, const struct part *p, const struct gas *gas, size_t n,
