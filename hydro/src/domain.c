@@ -191,8 +191,8 @@ static int cmp_keyed(const void *a, const void *b)
 /* Factor on the modelled work p.work + 1 of this rank's particles.  Domain:balance time: the compute time
  * (tree, gravity, density, force) this rank spent since the last check per unit of its modelled work, so that
  * the weights are measured seconds (as SWIFT repartitions by measured costs) and a slower core or a cost the
- * model misses moves work away; 1 for balance work, and on every rank when some rank has no measurement
- * (the first call).  Collective. */
+ * model misses moves work away; 1 for balance work, before the first step (the decompositions after the
+ * first forces use the modelled work) and on every rank when some rank has no measurement.  Collective. */
 static double work_scale(struct sim *s)
 {
   if (strcmp(s->prm.domain_balance, "time") != 0) return 1.0;
@@ -200,7 +200,8 @@ static double work_scale(struct sim *s)
   double w = 0.0;
   for (size_t i = 0; i < s->n; i++)
     w += s->p[i].work + 1.0;
-  int measured = compute > s->domain_compute_mark && w > 0.0;
+  /* the first forces (before step 1) are no measure: computed twice, with geometric opening first */
+  int measured = s->step > 0 && compute > s->domain_compute_mark && w > 0.0;
   MPI_Allreduce(MPI_IN_PLACE, &measured, 1, MPI_INT, MPI_MIN, s->comm);
   const double scale = measured ? (compute - s->domain_compute_mark) / w : 1.0;
   s->domain_compute_mark = compute;

@@ -158,7 +158,9 @@ static void print_timers(const struct sim *s)
 int sim_run(struct sim *s, char *err, size_t errlen)
 {
   s->step_at_start = s->step;
-  s->imb_mark = sim_compute_time(s); /* the meter counts the steps, not the first forces */
+  /* the meter and the time balance count the steps, not the first forces (computed twice, geometric
+   * opening, cold caches) */
+  s->imb_mark = s->domain_compute_mark = sim_compute_time(s);
   signal(SIGTERM, on_signal);
   signal(SIGUSR1, on_signal);
   if (s->step == 0 && s->prm.stats_delta_time > 0.0 && s->ti_current < s->ti_next_stats)
