@@ -907,8 +907,9 @@ oom:
 int domain_ghosts_refresh(struct sim *s, char *err, size_t errlen)
 {
   if (s->n_ranks == 1) return 0;
-  /* the density pass wrote into the SPH set: bring the local copies back before shipping them */
-  memcpy(s->g, s->sg, s->n_gas * sizeof *s->g);
+  /* the density pass wrote into the SPH set (the active gas only): bring those back before shipping them */
+  for (size_t i = 0; i < s->n_gas; i++)
+    if (s->p[i].ti_end == s->ti_current) s->g[i] = s->sg[i];
   return update_active_ghosts(s, 0, err, errlen);
 }
 
