@@ -14,6 +14,8 @@
 #   hydro_host_ranks_time         the same with Domain:balance time (decomposition by measured times)
 #   hydro_host_restart_np<N>      stop_after_steps + --restart == uninterrupted run, byte for byte
 #   hydro_host_sigterm_np<N>      SIGTERM + --restart == uninterrupted run, byte for byte
+#   hydro_host_checkpoint_np<N>   SIGUSR1 and Restarts:wall_interval checkpoints leave the run unchanged; a
+#                                 restart from the SIGUSR1 one reaches the same end, byte for byte
 #   hydro_host_bad_input          unknown key, truncated / incomplete / non-HDF5 ICs refused with a message
 if(NOT TARGET h2gal)
   return()
@@ -60,12 +62,13 @@ h2gal_host_test(equilibrium equilibrium 900 --n 4000 --softening 0.05 --eta 0.00
 h2gal_host_test(ranks ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --etot-tol 1e-7
                 --p-tol 1e-7)
 # Domain:balance time, rebalanced at each of the 3 coarse steps: the decomposition follows the
-# measured times, so 1 and 2 ranks agree to rounding growth only; measured E_tot 2.4e-8, momentum 5.0e-8
+# measured times, so 1 and 2 ranks agree to rounding growth only; measured E_tot <= 1.8e-7, momentum <= 1.7e-8
 h2gal_host_test(ranks_time ranks 900 --ic "${PROJECT_SOURCE_DIR}/bench/data/host_bench_ic.hdf5" --t-end 0.021
                 --set Domain:balance=time --set Domain:rebalance_fraction=0 --etot-tol 1e-6 --p-tol 1e-6
                 --min-rebalances 2)
 foreach(np 1 2)
   h2gal_host_test(restart_np${np} restart 600 --np ${np})
   h2gal_host_test(sigterm_np${np} sigterm 600 --np ${np})
+  h2gal_host_test(checkpoint_np${np} checkpoint 600 --np ${np})
 endforeach()
 h2gal_host_test(bad_input bad_input 300)

@@ -18,6 +18,8 @@ writes a parameter file, runs h2gal and judges the result with the reference che
   restart      uninterrupted run vs a run stopped by Restarts:stop_after_steps and continued with
                --restart: final snapshot and statistics file byte-identical (--np 1 or 2)
   sigterm      as restart, the stop coming from SIGTERM sent to the running job
+  checkpoint   checkpoints that do not stop the run (SIGUSR1, Restarts:wall_interval): the run's end is
+               byte-identical to the uninterrupted one, and a restart from the SIGUSR1 checkpoint reaches it
   bad_input    unknown parameter key, truncated ICs, ICs without a dataset, non-HDF5 ICs: refused with
                a message naming the file, non-zero exit, no snapshot
 
@@ -362,6 +364,27 @@ def case_restart(a, host):
     compare_runs(ref, chained, f"{a.np} rank(s), stop after {a.steps} steps + --restart")
 
 
+def signal_when_running(proc, cmd, host, stats, lines, sig):
+    """Waits until the run proc (started with cmd) has written `lines` statistics lines after the header, then
+    sends it sig: to h2gal itself, or to the ranks when mpirun started them (a signal to mpirun kills them).
+    Returns False if the run ended first."""
+    t0 = time.time()
+    while proc.poll() is None and time.time() - t0 < 600:
+        if stats.exists() and len(stats.read_text().splitlines()) >= 2 + lines:
+            break
+        time.sleep(0.05)
+    if proc.poll() is not None:
+        return False
+    targets = [proc.pid]
+    if cmd[0] != host.h2gal:
+        kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+        targets = [int(k) for k in kids if int(k) != proc.pid] or [proc.pid]
+    for pid in targets:
+        os.kill(pid, sig)
+    print(f"  sent {signal.Signals(sig).name} to {targets} after {time.time() - t0:.1f} s", flush=True)
+    return True
+
+
 def case_sigterm(a, host):
     w = fresh_dir(a.work)
     prm = restart_ics(w)
@@ -373,21 +396,7 @@ def case_sigterm(a, host):
     cmd = host.command("params.yml", a.np)
     with open(term / "part1.out", "w") as out, open(term / "part1.err", "w") as err:
         proc = subprocess.Popen(cmd, cwd=term, stdout=out, stderr=err)
-        # wait until the run is under way (statistics lines written), then signal it
-        stats = term / "statistics.txt"
-        t0 = time.time()
-        while proc.poll() is None and time.time() - t0 < 600:
-            if stats.exists() and len(stats.read_text().splitlines()) >= 2 + a.lines:
-                break
-            time.sleep(0.05)
-        if proc.poll() is None:
-            targets = [proc.pid]
-            if cmd[0] != host.h2gal:  # the ranks are the children of mpirun (a signal to mpirun kills them)
-                kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
-                targets = [int(k) for k in kids if int(k) != proc.pid] or [proc.pid]
-            for pid in targets:
-                os.kill(pid, signal.SIGTERM)
-            print(f"  sent SIGTERM to {targets} after {time.time() - t0:.1f} s", flush=True)
+        signal_when_running(proc, cmd, host, term / "statistics.txt", a.lines, signal.SIGTERM)
         rc = proc.wait(timeout=600)
     text = (term / "part1.out").read_text()
     check("stopped by SIGTERM" in text, f"SIGTERM: the run wrote a checkpoint and stopped (exit {rc})")
@@ -395,6 +404,92 @@ def case_sigterm(a, host):
     check(not (term / "snap_0003.hdf5").exists(), "the first part did not reach the end")
     host.run("params.yml", term, np=a.np, restart=True, log="part2")
     compare_runs(ref, term, f"{a.np} rank(s), SIGTERM + --restart")
+
+
+def checkpoint_times(out_text):
+    """Simulated times of the 'checkpoint written' lines of a run's output."""
+    return [float(m) for m in re.findall(r"checkpoint written to \S+ at t = (\S+)", out_text)]
+
+
+def case_checkpoint(a, host):
+    """Checkpoints that do not stop the run: on SIGUSR1 and every Restarts:wall_interval seconds.  They must
+    leave the run unchanged (byte-identical end), and a restart from the SIGUSR1 checkpoint must reach the
+    uninterrupted run's end."""
+    w = fresh_dir(a.work)
+    prm = restart_ics(w)
+    t_end = prm["TimeIntegration"]["time_end"]
+    ref, usr1, resumed, wall = (w / n for n in ("uninterrupted", "sigusr1", "resumed", "wall_interval"))
+    for d in (ref, usr1, resumed, wall):
+        d.mkdir()
+        write_params(d / "params.yml", prm)
+    host.run("params.yml", ref, np=a.np, log="run")
+
+    # SIGUSR1: checkpoint and go on; the checkpoint is copied as soon as every rank's file is in place
+    # (restart.c renames them only when all are written), before the run's final checkpoint replaces it
+    cmd = host.command("params.yml", a.np)
+    files = [usr1 / "restart" / f"restart.{r}" for r in range(a.np)]
+    copied = False
+    with open(usr1 / "run.out", "w") as out, open(usr1 / "run.err", "w") as err:
+        proc = subprocess.Popen(cmd, cwd=usr1, stdout=out, stderr=err)
+        signal_when_running(proc, cmd, host, usr1 / "statistics.txt", a.lines, signal.SIGUSR1)
+        t0 = time.time()
+        while proc.poll() is None and time.time() - t0 < 300 and not all(f.exists() for f in files):
+            time.sleep(0.01)
+        if proc.poll() is None and all(f.exists() for f in files):
+            shutil.copytree(usr1 / "restart", resumed / "restart")
+            copied = proc.poll() is None  # still running: not the final checkpoint
+        rc = proc.wait(timeout=600)
+    times = checkpoint_times((usr1 / "run.out").read_text())
+    print(f"  SIGUSR1 run: exit {rc}, checkpoints at t = {times}")
+    check(rc == 0 and "h2gal: done" in (usr1 / "run.out").read_text(), "SIGUSR1: the run went on to the end")
+    check(len(times) == 2 and times[0] < t_end, f"SIGUSR1: one checkpoint during the run (t = {times[:1]}) "
+          f"and the final one")
+    compare_runs(ref, usr1, f"{a.np} rank(s), SIGUSR1 checkpoint")
+    check(copied, "SIGUSR1 checkpoint copied while the run went on")
+    host.run("params.yml", resumed, np=a.np, restart=True, log="resumed")
+    final = sorted(p.name for p in ref.glob("snap_*.hdf5"))[-1]
+    same = subprocess.run(["cmp", str(ref / final), str(resumed / final)]).returncode == 0
+    check(same, f"{a.np} rank(s), restart from the SIGUSR1 checkpoint: final snapshot {final} byte-identical")
+    tail = (resumed / "statistics.txt").read_text().splitlines()
+    ref_lines = (ref / "statistics.txt").read_text().splitlines()
+    check(len(tail) > 0 and tail == ref_lines[-len(tail):],
+          f"restart from the SIGUSR1 checkpoint: its {len(tail)} statistics lines are the uninterrupted run's")
+
+    # Restarts:wall_interval: a checkpoint every 0.05 s of wall time
+    write_params(wall / "params.yml", dict(prm, Restarts=dict(prm["Restarts"], wall_interval=0.05)))
+    r = host.run("params.yml", wall, np=a.np, log="run")
+    times = checkpoint_times(r.stdout)
+    print(f"  wall_interval 0.05 s: {len(times)} checkpoints, at t = {times[0] if times else None} ... "
+          f"{times[-1] if times else None}")
+    check(len(times) >= 3 and times[-2] < t_end, f"wall_interval: {len(times) - 1} checkpoints during the run "
+          f"(at least 2) and the final one")
+    # the snapshots store /Parameters, which differ here: compare the particles and the header
+    diff = snapshot_difference(ref / final, wall / final)
+    check(not diff, f"{a.np} rank(s), Restarts:wall_interval checkpoints: {final} has the uninterrupted run's "
+          f"header and particle data, bit for bit{' (differs: ' + diff + ')' if diff else ''}")
+    s_ref, s_wall = (ref / "statistics.txt").read_text(), (wall / "statistics.txt").read_text()
+    check(s_ref == s_wall, f"Restarts:wall_interval checkpoints: statistics files identical")
+
+
+def snapshot_difference(a, b):
+    """'' if the snapshots a and b have the same /Header attributes and /PartType* datasets, bit for bit;
+    else the first thing that differs."""
+    import h5py
+    import numpy as np
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        for k, v in fa["Header"].attrs.items():
+            if k not in fb["Header"].attrs or not np.array_equal(v, fb["Header"].attrs[k]):
+                return f"Header/{k}"
+        groups = sorted(g for g in fa if g.startswith("PartType"))
+        if groups != sorted(g for g in fb if g.startswith("PartType")):
+            return "particle types"
+        for g in groups:
+            if sorted(fa[g]) != sorted(fb[g]):
+                return f"{g} datasets"
+            for d in fa[g]:
+                if fa[g][d][()].tobytes() != fb[g][d][()].tobytes():
+                    return f"{g}/{d}"
+    return ""
 
 
 def case_bad_input(a, host):
@@ -442,7 +537,8 @@ def case_bad_input(a, host):
 
 
 CASES = {"sod": case_sod, "sedov": case_sedov, "evrard": case_evrard, "equilibrium": case_equilibrium,
-         "ranks": case_ranks, "restart": case_restart, "sigterm": case_sigterm, "bad_input": case_bad_input}
+         "ranks": case_ranks, "restart": case_restart, "sigterm": case_sigterm, "checkpoint": case_checkpoint,
+         "bad_input": case_bad_input}
 
 
 def main():
@@ -473,7 +569,7 @@ def main():
     ap.add_argument("--min-rebalances", type=int, default=0,
                     help="ranks: domain rebalancings the 2-rank run must report")
     ap.add_argument("--steps", type=int, default=20, help="restart: steps before the stop")
-    ap.add_argument("--lines", type=int, default=5, help="sigterm: statistics lines before the signal")
+    ap.add_argument("--lines", type=int, default=5, help="sigterm / checkpoint: statistics lines before the signal")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION:KEY=VALUE",
                     help="override one parameter of the case (repeatable; e.g. SPH:alpha_cond=0)")
     a = ap.parse_args()
