@@ -627,7 +627,7 @@ static int gather_boxes(const struct sim *s, const double *mine, int n_mine, int
 }
 
 /* One gas particle as a ghost: only what the other rank's tree, density, force and limiter passes read of
- * a neighbour (152 bytes instead of the 392 of struct part + struct gas). */
+ * a neighbour (160 bytes instead of the 376 of struct part + struct gas). */
 struct ghost_record {
   double x[3], v_pred[3], mass, eps, h, rho, pressure, c_sound, f_gradh, div_v, alpha_visc, balsara,
       alpha_cond, entropy_pred;
