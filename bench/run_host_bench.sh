@@ -25,6 +25,11 @@ sed "s#^\( *file: *\).*host_bench_ic.hdf5.*#\1\"$ic\"#" "$params" > "$work/host_
 export OMP_NUM_THREADS=1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
+# compute LOG: the ranks' mean compute time (tree + gravity + density + force) from h2gal's time split
+compute() {
+  grep "time split" "$1" | awk '{ c += $7 + $9 + $11 + $13; n++ } END { if (n) printf "%.2f", c / n }'
+}
+
 # report NAME LOG N_RANKS: the figures of one run (from h2gal's last two lines)
 report() {
   done_line=$(grep "h2gal: done:" "$2" | tail -n 1)
@@ -66,6 +71,13 @@ while [ "$k" -le "$pairs" ]; do
     walls1="$walls1 $w1"
     walls2="$walls2 $w2"
     echo "pair $k: 2-rank speed-up (wall 1 rank / wall 2 ranks): $r"
+    # the 2 ranks share the 1-rank compute without loss (hydro/README.md, Benchmark): much more than half of
+    # it per rank means the two cores were not independent during the run (a shared host), not a parallel cost
+    c1=$(compute "$work/np1/run.log")
+    c2=$(compute "$work/np2/run.log")
+    awk -v a="$c1" -v b="$c2" -v k="$k" 'BEGIN { if (a > 0 && 2 * b > 1.1 * a)
+      printf "pair %d: warning: the 2 ranks computed %.1f s each (mean), %.2f x half the 1-rank %.1f s: the cores were shared " \
+             "during the 2-rank run (machine contention), so this speed-up is not the code'"'"'s\n", k, b, 2 * b / a, a }'
   fi
   k=$((k + 1))
 done
