@@ -445,15 +445,15 @@ def case_checkpoint(a, host):
     check(len(times) == 2 and times[0] < t_end, f"SIGUSR1: one checkpoint during the run (t = {times[:1]}) "
           f"and the final one")
     compare_runs(ref, usr1, f"{a.np} rank(s), SIGUSR1 checkpoint")
-    check(copied, "SIGUSR1 checkpoint copied while the run went on")
-    host.run("params.yml", resumed, np=a.np, restart=True, log="resumed")
     final = sorted(p.name for p in ref.glob("snap_*.hdf5"))[-1]
-    same = subprocess.run(["cmp", str(ref / final), str(resumed / final)]).returncode == 0
-    check(same, f"{a.np} rank(s), restart from the SIGUSR1 checkpoint: final snapshot {final} byte-identical")
-    tail = (resumed / "statistics.txt").read_text().splitlines()
-    ref_lines = (ref / "statistics.txt").read_text().splitlines()
-    check(len(tail) > 0 and tail == ref_lines[-len(tail):],
-          f"restart from the SIGUSR1 checkpoint: its {len(tail)} statistics lines are the uninterrupted run's")
+    if check(copied, "SIGUSR1 checkpoint copied while the run went on"):
+        host.run("params.yml", resumed, np=a.np, restart=True, log="resumed")
+        same = subprocess.run(["cmp", str(ref / final), str(resumed / final)]).returncode == 0
+        check(same, f"{a.np} rank(s), restart from the SIGUSR1 checkpoint: final snapshot {final} byte-identical")
+        tail = (resumed / "statistics.txt").read_text().splitlines()
+        ref_lines = (ref / "statistics.txt").read_text().splitlines()
+        check(len(tail) > 0 and tail == ref_lines[-len(tail):],
+              f"restart from the SIGUSR1 checkpoint: its {len(tail)} statistics lines are the uninterrupted run's")
 
     # Restarts:wall_interval: a checkpoint every 0.05 s of wall time
     write_params(wall / "params.yml", dict(prm, Restarts=dict(prm["Restarts"], wall_interval=0.05)))
